@@ -1,0 +1,124 @@
+/* TriboFIX user-hook ABI: the one door into the solver.
+ *
+ * This C header is the bottom layer of TriboFIX. Case plugins (usr_*.cpp, usr_*.f90 in a case
+ * folder), built-in modules (electrostatics/) and Fortran user code (through usr/tribofix_usr.f90)
+ * see the solver only through what is declared here.
+ *
+ * Hooks keep MFIX's names and call points (mfix.md §2.1); a plugin exports any subset of them,
+ * missing ones are no-ops:
+ *   tfx_usr0   once, after initial conditions, before the time loop        (MFIX USR0)
+ *   tfx_usr1   once per fluid time step, at its start                      (MFIX USR1)
+ *   tfx_usr2   every outer (SIMPLE) iteration of the fluid solver          (MFIX USR2)
+ *   tfx_usr3   once, after the time loop                                   (MFIX USR3)
+ *   tfx_usr0_des .. tfx_usr3_des  the DES call points (mfix.md §5.6)
+ * Each hook receives the run context; accessors below read from it. A hook reports failure with
+ * tfx_fail(), which stops the run cleanly after the hook returns (no exception crosses the ABI).
+ *
+ * ABI version: bump TFX_ABI_VERSION whenever a declaration here changes incompatibly. The plugin
+ * build adds a stamp exporting tfx_plugin_abi_version(); the loader refuses a mismatching plugin.
+ */
+#ifndef TRIBOFIX_USR_H
+#define TRIBOFIX_USR_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TFX_ABI_VERSION 1
+
+/* ---- keyword descriptions (the registry's row type; modules and plugins may add rows) ---- */
+
+typedef enum {
+  TFX_KW_REAL = 1,
+  TFX_KW_INTEGER = 2,
+  TFX_KW_LOGICAL = 3,
+  TFX_KW_STRING = 4
+} tfx_keyword_type;
+
+typedef enum {
+  TFX_KW_IMPLEMENTED = 0,     /* read and acted on by TriboFIX */
+  TFX_KW_IGNORED = 1,         /* an MFIX keyword accepted without effect; a warning says why (note) */
+  TFX_KW_DEPRECATED = 2,      /* removed from MFIX; error, note names the replacement */
+  TFX_KW_NOT_IMPLEMENTED = 3, /* an MFIX keyword TriboFIX does not implement; error */
+  TFX_KW_TRIBOFIX = 4         /* a TriboFIX keyword MFIX does not have; read and acted on */
+} tfx_keyword_status;
+
+enum {
+  TFX_KW_KEEP_CASE = 1, /* string value keeps its case (MFIX upper-cases all others) */
+  TFX_KW_REQUIRED = 2   /* must be given (element 1 for arrays) */
+};
+
+/* One keyword. All strings are static. Field order matters for C++20 designated initializers. */
+typedef struct {
+  const char* name;          /* upper case, e.g. "IC_EP_S" */
+  tfx_keyword_type type;
+  const char* shape;         /* index ranges, "" scalar, "1:500", "1:500,1:10", "0:10" */
+  const char* unit;          /* SI unit ("m", "kg/m^3", "s"), "1" dimensionless, "" none */
+  const char* default_value; /* MFIX syntax, one value for all elements or one per element in
+                                fill order; NULL = UNDEFINED (MFIX's notion) */
+  const char* range;         /* numeric range "[0,1]", "(0,)", "[10,)"; "" = any */
+  const char* allowed;       /* string values "NEW|RESTART_1|RESTART_2"; "" = any */
+  const char* category;      /* "run control", "geometry", "dem", ... */
+  const char* doc;           /* one line */
+  tfx_keyword_status status;
+  const char* note;          /* deprecated: replacement; ignored/not implemented: why */
+  int flags;                 /* TFX_KW_KEEP_CASE | TFX_KW_REQUIRED */
+} tfx_keyword_spec;
+
+/* ---- the run context ---- */
+
+typedef struct tfx_context tfx_context; /* opaque */
+
+/* Status codes of accessors. */
+enum {
+  TFX_OK = 0,
+  TFX_UNDEFINED = 1,     /* keyword known but has no value and no default */
+  TFX_UNKNOWN = 2,       /* no such keyword or index out of range */
+  TFX_WRONG_TYPE = 3,    /* keyword is of another type */
+  TFX_TRUNCATED = 4      /* string did not fit the buffer (it is NUL-terminated anyway) */
+};
+
+/* Simulation state. */
+double tfx_time(const tfx_context* ctx);   /* current simulated time, s */
+double tfx_dt(const tfx_context* ctx);     /* current fluid time step, s */
+double tfx_tstop(const tfx_context* ctx);  /* TSTOP, s */
+long tfx_nstep(const tfx_context* ctx);    /* fluid steps taken so far */
+int tfx_outer_iteration(const tfx_context* ctx); /* 1-based in usr2, 0 elsewhere */
+void tfx_gravity(const tfx_context* ctx, double g[3]); /* m/s^2 */
+
+/* Identity and files. Returned strings live as long as the run. */
+const char* tfx_run_name(const tfx_context* ctx);
+const char* tfx_run_dir(const tfx_context* ctx);  /* directory outputs are written to */
+const char* tfx_case_dir(const tfx_context* ctx); /* directory of the input file */
+
+/* Keyword values as resolved for the run (file, then overrides, then defaults).
+ * i, j, k are the MFIX indices (unused ones ignored); name is case-insensitive. */
+int tfx_keyword_real(const tfx_context* ctx, const char* name, int i, int j, int k, double* value);
+int tfx_keyword_integer(const tfx_context* ctx, const char* name, int i, int j, int k, long* value);
+int tfx_keyword_logical(const tfx_context* ctx, const char* name, int i, int j, int k, int* value);
+int tfx_keyword_string(const tfx_context* ctx, const char* name, int i, int j, int k, char* buffer,
+                       size_t buffer_size);
+/* USR_C(i), MFIX's user constants (i = 1..500). */
+int tfx_usr_c(const tfx_context* ctx, int i, double* value);
+
+/* Messages: level 0 error, 1 warning, 2 status, 3 info (as MFIX's -l levels). Goes to the
+ * console (filtered by -l) and to RUN_NAME.LOG. */
+void tfx_log(const tfx_context* ctx, int level, const char* message);
+/* A hook's failure: the run stops after the hook returns, with this message, exit code 1. */
+void tfx_fail(tfx_context* ctx, const char* message);
+/* Ask for a clean stop at the end of the current step (as the MFIX.STOP file does). */
+void tfx_request_stop(tfx_context* ctx, const char* reason);
+
+/* Hook signature. */
+typedef void (*tfx_hook_fn)(tfx_context* ctx);
+
+/* Exported by every plugin (the plugin build adds it): must return TFX_ABI_VERSION. */
+int tfx_plugin_abi_version(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TRIBOFIX_USR_H */
