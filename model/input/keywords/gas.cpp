@@ -1,0 +1,158 @@
+// Gas phase: density, viscosity, molecular weight and the thermal / species properties TriboFIX
+// accepts without effect (mfix.md §4.3; MFIX init_namelist.f "Gas phase").
+#include "model/input/core_keywords.h"
+
+namespace tribofix::input {
+namespace {
+
+constexpr const char* kGas = "gas";
+
+// Why an accepted MFIX keyword has no effect here (shown with the warning).
+constexpr const char* kIsothermal =
+    "isothermal: the energy equation is not solved and temperatures have no effect";
+constexpr const char* kNoSpecies =
+    "no species: gas and particles are single-component, species equations are not solved";
+constexpr const char* kHerschelBulkley =
+    "only used by MU_G_MODEL = 'HERSCHEL-BULKLEY' (non-Newtonian gas), which is not supported";
+constexpr const char* kLennardJones =
+    "only used by species transport or Lennard-Jones/Cantera property models, which are not "
+    "supported";
+
+const tfx_keyword_spec kTable[] = {
+    // ---- gas ----
+    {.name = "RO_G0", .type = TFX_KW_REAL, .shape = "", .unit = "kg/m^3",
+     .default_value = nullptr, .range = "[0,)", .allowed = "", .category = kGas,
+     .doc = "Constant gas density; undefined = ideal gas law with MW_AVG; 0 = no gas (pure "
+            "granular DEM)",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "MU_G_MODEL", .type = TFX_KW_STRING, .shape = "", .unit = "",
+     .default_value = "'SUTHERLAND'", .range = "",
+     .allowed = "CONSTANT|SUTHERLAND|HERSCHEL-BULKLEY|LENNARD_JONES|CANTERA_POLY|USR",
+     .category = kGas,
+     .doc = "Gas viscosity model; giving MU_G0 selects CONSTANT",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "MU_G0", .type = TFX_KW_REAL, .shape = "", .unit = "Pa.s",
+     .default_value = nullptr, .range = "(0,)", .allowed = "", .category = kGas,
+     .doc = "Constant gas viscosity",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "SL_MUREF", .type = TFX_KW_REAL, .shape = "", .unit = "Pa.s",
+     .default_value = "1.715E-5", .range = "(0,)", .allowed = "", .category = kGas,
+     .doc = "Reference viscosity of Sutherland's law",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "SL_TREF", .type = TFX_KW_REAL, .shape = "", .unit = "K",
+     .default_value = "273.15", .range = "(0,)", .allowed = "", .category = kGas,
+     .doc = "Reference temperature of Sutherland's law",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "SL_S", .type = TFX_KW_REAL, .shape = "", .unit = "K",
+     .default_value = "110.4", .range = "", .allowed = "", .category = kGas,
+     .doc = "Sutherland constant of Sutherland's law",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "MW_AVG", .type = TFX_KW_REAL, .shape = "", .unit = "kg/kmol",
+     .default_value = nullptr, .range = "(0,)", .allowed = "", .category = kGas,
+     .doc = "Mean molecular weight of the gas, used by the ideal gas law when RO_G0 is undefined",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "HB_TAU0", .type = TFX_KW_REAL, .shape = "", .unit = "Pa",
+     .default_value = "0.0", .range = "", .allowed = "", .category = kGas,
+     .doc = "Yield stress of the Herschel-Bulkley viscosity law",
+     .status = TFX_KW_IGNORED, .note = kHerschelBulkley, .flags = 0},
+    {.name = "HB_K0", .type = TFX_KW_REAL, .shape = "", .unit = "Pa.s^n",
+     .default_value = "0.2", .range = "", .allowed = "", .category = kGas,
+     .doc = "Consistency factor of the Herschel-Bulkley viscosity law",
+     .status = TFX_KW_IGNORED, .note = kHerschelBulkley, .flags = 0},
+    {.name = "HB_N", .type = TFX_KW_REAL, .shape = "", .unit = "1",
+     .default_value = "0.5", .range = "", .allowed = "", .category = kGas,
+     .doc = "Power-law index of the Herschel-Bulkley viscosity law",
+     .status = TFX_KW_IGNORED, .note = kHerschelBulkley, .flags = 0},
+    {.name = "HB_GAMA_C", .type = TFX_KW_REAL, .shape = "", .unit = "1/s",
+     .default_value = "1.0", .range = "", .allowed = "", .category = kGas,
+     .doc = "Strain-rate cutoff of the Herschel-Bulkley viscosity law",
+     .status = TFX_KW_IGNORED, .note = kHerschelBulkley, .flags = 0},
+    {.name = "KG_MODEL", .type = TFX_KW_STRING, .shape = "", .unit = "",
+     .default_value = "'AIR'", .range = "",
+     .allowed = "CONSTANT|AIR|LENNARD_JONES|CANTERA_POLY|USR",
+     .category = kGas,
+     .doc = "Gas thermal conductivity model",
+     .status = TFX_KW_IGNORED, .note = kIsothermal, .flags = 0},
+    {.name = "K_G0", .type = TFX_KW_REAL, .shape = "", .unit = "W/(m.K)",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Constant gas thermal conductivity",
+     .status = TFX_KW_IGNORED, .note = kIsothermal, .flags = 0},
+    {.name = "C_PG0", .type = TFX_KW_REAL, .shape = "", .unit = "J/(kg.K)",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Constant gas specific heat",
+     .status = TFX_KW_IGNORED, .note = kIsothermal, .flags = 0},
+    {.name = "DIF_G0", .type = TFX_KW_REAL, .shape = "", .unit = "m^2/s",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Constant gas species diffusivity",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = 0},
+    {.name = "NMAX_G", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
+     .default_value = nullptr, .range = "[0,100]", .allowed = "", .category = kGas,
+     .doc = "Number of gas species",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = 0},
+    {.name = "SPECIES_G", .type = TFX_KW_STRING, .shape = "1:100", .unit = "",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Gas species names as in the thermochemical database (case kept)",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = TFX_KW_KEEP_CASE},
+    {.name = "SPECIES_ALIAS_G", .type = TFX_KW_STRING, .shape = "1:100", .unit = "",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "User aliases of the gas species (used in reaction blocks)",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = 0},
+    {.name = "MW_G", .type = TFX_KW_REAL, .shape = "1:100", .unit = "kg/kmol",
+     .default_value = nullptr, .range = "(0,)", .allowed = "", .category = kGas,
+     .doc = "Molecular weight of gas species n",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = 0},
+    {.name = "MULTI_COMPONENT_DIFFUSION", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".FALSE.", .range = "", .allowed = "", .category = kGas,
+     .doc = "Use the multicomponent diffusion model",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = 0},
+    {.name = "DIF_COEFF_KT", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".FALSE.", .range = "", .allowed = "", .category = kGas,
+     .doc = "Diffusion coefficients from kinetic theory",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = 0},
+    {.name = "DIF_THERMAL", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".FALSE.", .range = "", .allowed = "", .category = kGas,
+     .doc = "Thermal diffusion in the multicomponent model",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = 0},
+    {.name = "DABG", .type = TFX_KW_REAL, .shape = "1:100,1:100", .unit = "m^2/s",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Constant binary diffusion coefficients of species pairs",
+     .status = TFX_KW_IGNORED, .note = kNoSpecies, .flags = 0},
+    {.name = "LJSIG", .type = TFX_KW_REAL, .shape = "1:100", .unit = "Angstrom",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Lennard-Jones sigma of gas species n",
+     .status = TFX_KW_IGNORED, .note = kLennardJones, .flags = 0},
+    {.name = "LJEPS", .type = TFX_KW_REAL, .shape = "1:100", .unit = "K",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Lennard-Jones epsilon/k of gas species n",
+     .status = TFX_KW_IGNORED, .note = kLennardJones, .flags = 0},
+    {.name = "CONFIG_TRANSPORT", .type = TFX_KW_INTEGER, .shape = "1:100", .unit = "",
+     .default_value = nullptr, .range = "[0,2]", .allowed = "", .category = kGas,
+     .doc = "Molecule geometry of species n: 0 monatomic, 1 linear, 2 nonlinear",
+     .status = TFX_KW_IGNORED, .note = kLennardJones, .flags = 0},
+    {.name = "MU_TRANSPORT", .type = TFX_KW_REAL, .shape = "1:100", .unit = "Debye",
+     .default_value = "0.0", .range = "", .allowed = "", .category = kGas,
+     .doc = "Dipole moment of species n (transport data)",
+     .status = TFX_KW_IGNORED, .note = kLennardJones, .flags = 0},
+    {.name = "ALPHA_TRANSPORT", .type = TFX_KW_REAL, .shape = "1:100", .unit = "Angstrom^3",
+     .default_value = "0.0", .range = "", .allowed = "", .category = kGas,
+     .doc = "Polarizability of species n (transport data)",
+     .status = TFX_KW_IGNORED, .note = kLennardJones, .flags = 0},
+    {.name = "ZROT_TRANSPORT", .type = TFX_KW_REAL, .shape = "1:100", .unit = "1",
+     .default_value = "0.0", .range = "", .allowed = "", .category = kGas,
+     .doc = "Rotational relaxation collision number of species n at 298 K",
+     .status = TFX_KW_IGNORED, .note = kLennardJones, .flags = 0},
+    {.name = "POLY_MU_G", .type = TFX_KW_REAL, .shape = "1:100,1:5", .unit = "",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Cantera polynomial fit of the viscosity of species n",
+     .status = TFX_KW_IGNORED, .note = kLennardJones, .flags = 0},
+    {.name = "POLY_KG", .type = TFX_KW_REAL, .shape = "1:100,1:5", .unit = "",
+     .default_value = nullptr, .range = "", .allowed = "", .category = kGas,
+     .doc = "Cantera polynomial fit of the thermal conductivity of species n",
+     .status = TFX_KW_IGNORED, .note = kLennardJones, .flags = 0},
+};
+
+}  // namespace
+
+std::span<const tfx_keyword_spec> gas_keywords() { return kTable; }
+
+}  // namespace tribofix::input

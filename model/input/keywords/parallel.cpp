@@ -1,0 +1,86 @@
+// Domain decomposition and parallel diagnostics (mfix.md §4.10; MFIX init_namelist.f
+// "Parallelization control", cartesian_grid_init_namelist.f partition options).
+#include "model/input/core_keywords.h"
+
+namespace tribofix::input {
+namespace {
+
+constexpr const char* kPar = "parallel";
+
+// Why an accepted MFIX keyword has no effect here (shown with the warning).
+constexpr const char* kPartition =
+    "TriboFIX partitions with NODESI/NODESJ/NODESK (or METIS); this MFIX tuning option has no "
+    "effect";
+
+const tfx_keyword_spec kTable[] = {
+    // ---- parallel ----
+    {.name = "NODESI", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
+     .default_value = nullptr, .range = "[1,)", .allowed = "", .category = kPar,
+     .doc = "MPI blocks in x; undefined = 1; NODESI x NODESJ x NODESK must equal the number of "
+            "ranks",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "NODESJ", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
+     .default_value = nullptr, .range = "[1,)", .allowed = "", .category = kPar,
+     .doc = "MPI blocks in y; undefined = 1; NODESI x NODESJ x NODESK must equal the number of "
+            "ranks",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "NODESK", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
+     .default_value = nullptr, .range = "[1,)", .allowed = "", .category = kPar,
+     .doc = "MPI blocks in z; undefined = 1; NODESI x NODESJ x NODESK must equal the number of "
+            "ranks",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "DLB_NODESI", .type = TFX_KW_INTEGER, .shape = "1:100", .unit = "",
+     .default_value = "0", .range = "[0,)", .allowed = "", .category = kPar,
+     .doc = "Blocks in x of candidate layout n tried by dynamic load balancing (see DLB_DT)",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "DLB_NODESJ", .type = TFX_KW_INTEGER, .shape = "1:100", .unit = "",
+     .default_value = "0", .range = "[0,)", .allowed = "", .category = kPar,
+     .doc = "Blocks in y of candidate layout n tried by dynamic load balancing (see DLB_DT)",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "DLB_NODESK", .type = TFX_KW_INTEGER, .shape = "1:100", .unit = "",
+     .default_value = "0", .range = "[0,)", .allowed = "", .category = kPar,
+     .doc = "Blocks in z of candidate layout n tried by dynamic load balancing (see DLB_DT)",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "SOLVER_STATISTICS", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".FALSE.", .range = "", .allowed = "", .category = kPar,
+     .doc = "Print additional statistics of parallel runs",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "DEBUG_RESID", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".TRUE.", .range = "", .allowed = "", .category = kPar,
+     .doc = "Group the residual reductions to reduce global collectives",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "DBGPRN_LAYOUT", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".FALSE.", .range = "", .allowed = "", .category = kPar,
+     .doc = "Print the index layout of the decomposition (debugging)",
+     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0},
+    {.name = "ADJUST_PROC_DOMAIN_SIZE", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".FALSE.", .range = "", .allowed = "", .category = kPar,
+     .doc = "Adjust the block sizes to reduce load imbalance",
+     .status = TFX_KW_IGNORED, .note = kPartition, .flags = 0},
+    {.name = "REPORT_BEST_DOMAIN_SIZE", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".FALSE.", .range = "", .allowed = "", .category = kPar,
+     .doc = "Report the best block sizes for NODESI/J/K_REPORT and stop",
+     .status = TFX_KW_IGNORED, .note = kPartition, .flags = 0},
+    {.name = "NODESI_REPORT", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
+     .default_value = "1", .range = "[1,)", .allowed = "", .category = kPar,
+     .doc = "Blocks in x assumed by REPORT_BEST_DOMAIN_SIZE",
+     .status = TFX_KW_IGNORED, .note = kPartition, .flags = 0},
+    {.name = "NODESJ_REPORT", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
+     .default_value = "1", .range = "[1,)", .allowed = "", .category = kPar,
+     .doc = "Blocks in y assumed by REPORT_BEST_DOMAIN_SIZE",
+     .status = TFX_KW_IGNORED, .note = kPartition, .flags = 0},
+    {.name = "NODESK_REPORT", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
+     .default_value = "1", .range = "[1,)", .allowed = "", .category = kPar,
+     .doc = "Blocks in z assumed by REPORT_BEST_DOMAIN_SIZE",
+     .status = TFX_KW_IGNORED, .note = kPartition, .flags = 0},
+    {.name = "MINIMIZE_SEND_RECV", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
+     .default_value = ".TRUE.", .range = "", .allowed = "", .category = kPar,
+     .doc = "Minimize the size of the send/receive layers",
+     .status = TFX_KW_IGNORED, .note = kPartition, .flags = 0},
+};
+
+}  // namespace
+
+std::span<const tfx_keyword_spec> parallel_keywords() { return kTable; }
+
+}  // namespace tribofix::input
