@@ -1,0 +1,29 @@
+# model/: the core (input, run control; grid, fluid, parallel and io come with later issues).
+
+file(GLOB TRIBOFIX_KEYWORD_TABLES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/input/keywords/*.cpp")
+
+target_sources(tribofix_core PRIVATE
+  input/diagnostics.cpp
+  input/value.cpp
+  input/keyword_registry.cpp
+  input/core_keywords.cpp
+  input/deck.cpp
+  input/arithmetic.cpp
+  input/mfix_parser.cpp
+  input/validation.cpp
+  input/keyword_docs.cpp
+  ${TRIBOFIX_KEYWORD_TABLES}
+  run/usr_context.cpp
+  run/plugin_builder.cpp
+  run/plugin_loader.cpp
+  run/module_table.cpp
+  run/run_log.cpp
+  run/restart_file.cpp
+  run/run_loop.cpp
+  run/run_validation.cpp
+  run/usr_plugin_module.cpp
+  run/command_line.cpp
+)
+
+# Paths and compilers the plugin builder uses to compile a case's usr_* sources at run time.
+configure_file(run/build_config.h.in "${CMAKE_BINARY_DIR}/generated/tribofix/build_config.h" @ONLY)

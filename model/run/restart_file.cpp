@@ -1,0 +1,117 @@
+#include "model/run/restart_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace tribofix::run {
+namespace {
+
+// Closes an HDF5 handle on scope exit.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void write_attribute(hid_t where, const char* name, hid_t type, const void* value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle attr(H5Acreate2(where, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok() || H5Awrite(attr.get(), type, value) < 0)
+    throw RestartError(std::string("cannot write restart attribute ") + name);
+}
+
+void read_attribute(hid_t where, const char* name, hid_t type, void* value, const std::string& file) {
+  if (H5Aexists(where, name) <= 0) throw RestartError(file + ": restart attribute /run/" + name + " missing");
+  Handle attr(H5Aopen(where, name, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok() || H5Aread(attr.get(), type, value) < 0)
+    throw RestartError(file + ": cannot read restart attribute " + name);
+}
+
+void write_string_attribute(hid_t where, const char* name, const std::string& text) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), text.size() + 1);
+  write_attribute(where, name, type.get(), text.c_str());
+}
+
+void sync_path(const std::filesystem::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+std::filesystem::path restart_path(const std::filesystem::path& run_dir, const std::string& run_name) {
+  return run_dir / (run_name + "_RES.h5");
+}
+
+void write_restart(const std::filesystem::path& file, const RunState& state, const std::string& run_name,
+                   const std::vector<const RestartSection*>& sections) {
+  const std::filesystem::path temporary = file.string() + ".tmp." + std::to_string(::getpid());
+  {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by us, not printed by HDF5
+    Handle h5(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!h5.ok()) throw RestartError("cannot create the restart file " + temporary.string());
+    Handle run(H5Gcreate2(h5.get(), "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    const int version = kRestartFormatVersion;
+    write_attribute(run.get(), "format_version", H5T_NATIVE_INT, &version);
+    write_attribute(run.get(), "time", H5T_NATIVE_DOUBLE, &state.time);
+    write_attribute(run.get(), "dt", H5T_NATIVE_DOUBLE, &state.dt);
+    write_attribute(run.get(), "nstep", H5T_NATIVE_LONG, &state.nstep);
+    write_string_attribute(run.get(), "run_name", run_name);
+    for (const RestartSection* section : sections) {
+      Handle group(H5Gcreate2(h5.get(), section->name(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      if (!group.ok()) throw RestartError(std::string("cannot create restart group ") + section->name());
+      section->write(group.get());
+    }
+    if (H5Fflush(h5.get(), H5F_SCOPE_GLOBAL) < 0) throw RestartError("cannot flush " + temporary.string());
+  }
+  sync_path(temporary, O_RDONLY);
+  std::error_code ec;
+  std::filesystem::rename(temporary, file, ec);
+  if (ec) {
+    std::filesystem::remove(temporary);
+    throw RestartError("cannot rename " + temporary.string() + " to " + file.string() + ": " + ec.message());
+  }
+  sync_path(file.parent_path().empty() ? "." : file.parent_path(), O_RDONLY | O_DIRECTORY);
+}
+
+RunState read_restart(const std::filesystem::path& file, const std::vector<RestartSection*>& sections) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!std::filesystem::exists(file)) throw RestartError(file.string() + " does not exist");
+  Handle h5(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!h5.ok()) throw RestartError(file.string() + " is not a readable HDF5 restart file");
+  if (H5Lexists(h5.get(), "run", H5P_DEFAULT) <= 0) throw RestartError(file.string() + ": no /run group");
+  Handle run(H5Gopen2(h5.get(), "run", H5P_DEFAULT), H5Gclose);
+  int version = 0;
+  read_attribute(run.get(), "format_version", H5T_NATIVE_INT, &version, file.string());
+  if (version != kRestartFormatVersion)
+    throw RestartError(file.string() + ": restart format " + std::to_string(version) + ", this tribofix reads " +
+                       std::to_string(kRestartFormatVersion));
+  RunState state;
+  read_attribute(run.get(), "time", H5T_NATIVE_DOUBLE, &state.time, file.string());
+  read_attribute(run.get(), "dt", H5T_NATIVE_DOUBLE, &state.dt, file.string());
+  read_attribute(run.get(), "nstep", H5T_NATIVE_LONG, &state.nstep, file.string());
+  for (RestartSection* section : sections) {
+    if (H5Lexists(h5.get(), section->name(), H5P_DEFAULT) <= 0)
+      throw RestartError(file.string() + ": restart has no group /" + section->name());
+    Handle group(H5Gopen2(h5.get(), section->name(), H5P_DEFAULT), H5Gclose);
+    section->read(group.get());
+  }
+  return state;
+}
+
+}  // namespace tribofix::run

@@ -1,0 +1,35 @@
+#include "model/run/run_log.h"
+
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+namespace tribofix::run {
+
+bool parse_log_level(std::string_view text, LogLevel& level) {
+  std::string upper;
+  for (char c : text) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (upper == "ERROR") level = LogLevel::Error;
+  else if (upper == "WARNING") level = LogLevel::Warning;
+  else if (upper == "STATUS") level = LogLevel::Status;
+  else if (upper == "INFO") level = LogLevel::Info;
+  else return false;
+  return true;
+}
+
+void RunLog::open_file(const std::filesystem::path& path, bool append) {
+  file_.open(path, append ? std::ios::app : std::ios::trunc);
+  if (!file_) throw std::runtime_error("cannot open the log file " + path.string());
+}
+
+void RunLog::write(LogLevel level, std::string_view message) {
+  const char* prefix = level == LogLevel::Error ? "error: " : level == LogLevel::Warning ? "warning: " : "";
+  if (file_.is_open()) file_ << prefix << message << '\n' << std::flush;
+  if (console_shows(level)) std::cerr << prefix << message << '\n';
+}
+
+void RunLog::progress(std::string_view line) {
+  if (console_shows(LogLevel::Status)) std::cerr << line << '\n';
+}
+
+}  // namespace tribofix::run

@@ -1,0 +1,276 @@
+#include "model/run/run_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "model/run/module_table.h"
+#include "model/run/restart_file.h"
+#include "model/run/run_validation.h"
+#include "model/run/usr_context.h"
+
+namespace tribofix::run {
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void remember_signal(int signal_number) { g_signal = signal_number; }
+
+// SIGINT/SIGTERM end the run cleanly after the current step (restart written, exit 0).
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    previous_int_ = std::signal(SIGINT, remember_signal);
+    previous_term_ = std::signal(SIGTERM, remember_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  void (*previous_int_)(int) = SIG_DFL;
+  void (*previous_term_)(int) = SIG_DFL;
+};
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
+  const long s = std::lround(seconds);
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return buffer;
+}
+
+std::string sci(double value, int digits = 4) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*E", digits, value);
+  return buffer;
+}
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> previous_outputs(const std::filesystem::path& run_dir,
+                                                    const std::string& run_name) {
+  std::vector<std::filesystem::path> found;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(run_dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > run_name.size() && name.compare(0, run_name.size(), run_name) == 0 &&
+        (name[run_name.size()] == '.' || name[run_name.size()] == '_'))
+      found.push_back(entry.path());
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+int run_simulation(const input::Deck& deck, const RunOptions& options,
+                   std::vector<std::unique_ptr<StepStage>> stages,
+                   std::vector<std::unique_ptr<usr::Module>> extra_modules) {
+  const Clock::time_point wall_start = Clock::now();
+  const std::string run_name = deck.string("RUN_NAME");
+  const bool restart = deck.string("RUN_TYPE") == "RESTART_1";
+  const std::filesystem::path restart_file = restart_path(options.run_dir, run_name);
+  RunLog log(options.console_level);
+
+  if (!restart) {
+    const std::vector<std::filesystem::path> previous = previous_outputs(options.run_dir, run_name);
+    if (!previous.empty()) {
+      std::string list;
+      for (std::size_t i = 0; i < previous.size() && i < 5; ++i) list += " " + previous[i].filename().string();
+      if (previous.size() > 5) list += " ... (" + std::to_string(previous.size()) + " files)";
+      log.write(LogLevel::Error, "RUN_TYPE = 'NEW' but " + options.run_dir.string() +
+                                     " holds outputs of a previous run named " + run_name + ":" + list +
+                                     ". Nothing was overwritten: delete them, choose another RUN_NAME, or "
+                                     "continue with RUN_TYPE = 'RESTART_1'.");
+      return 1;
+    }
+  }
+  RunState state{deck.real("TIME"), deck.real("DT"), 0};
+  if (restart) {
+    try {
+      state = read_restart(restart_file);
+    } catch (const RestartError& e) {
+      log.write(LogLevel::Error, std::string("RUN_TYPE = 'RESTART_1' needs the restart file of the previous run: ") +
+                                     e.what());
+      return 1;
+    }
+  }
+
+  try {
+    log.open_file(options.run_dir / (run_name + ".LOG"), restart);
+  } catch (const std::exception& e) {
+    log.write(LogLevel::Error, e.what());
+    return 1;
+  }
+  log.write(LogLevel::Status, std::string("TriboFIX ") + TRIBOFIX_VERSION + "  run " + run_name + "  " +
+                                  (restart ? "RESTART_1 from t = " + sci(state.time) + " s, step " +
+                                                 std::to_string(state.nstep)
+                                           : std::string("NEW")) +
+                                  "  input " + options.input_file.string());
+  if (deck.defined("DESCRIPTION")) log.write(LogLevel::Status, "  " + deck.string("DESCRIPTION"));
+
+  tfx_context ctx;
+  ctx.deck = &deck;
+  ctx.log = &log;
+  ctx.time = state.time;
+  ctx.dt = state.dt;
+  ctx.tstop = deck.real("TSTOP");
+  ctx.nstep = state.nstep;
+  ctx.gravity = gravity_vector(deck);
+  ctx.run_name = run_name;
+  ctx.run_dir = std::filesystem::absolute(options.run_dir).string();
+  const std::filesystem::path case_dir = std::filesystem::absolute(options.input_file).parent_path();
+  ctx.case_dir = case_dir.string();
+
+  const auto failed = [&](const std::string& where) {
+    if (!ctx.failed) return false;
+    log.write(LogLevel::Error, where + ": " + ctx.failure + " (the last restart file, if any, is kept)");
+    return true;
+  };
+
+  std::vector<std::unique_ptr<usr::Module>> modules;
+  for (const usr::ModuleEntry& entry : builtin_modules()) {
+    if (!entry.selected(&ctx)) continue;
+    std::unique_ptr<usr::Module> module = entry.create(&ctx);
+    if (failed(std::string("module ") + entry.name) || !module) {
+      if (!ctx.failed) log.write(LogLevel::Error, std::string("module ") + entry.name + " could not be created");
+      return 1;
+    }
+    log.write(LogLevel::Info, std::string("module ") + entry.name + ": " + entry.doc);
+    modules.push_back(std::move(module));
+  }
+  for (auto& module : extra_modules) modules.push_back(std::move(module));
+  const auto call = [&](void (usr::Module::*hook)(tfx_context*), const char* hook_name) {
+    for (const auto& module : modules) {
+      (module.get()->*hook)(&ctx);
+      if (failed(hook_name)) return false;
+    }
+    return true;
+  };
+
+  const SignalGuard signals;
+  const std::optional<double> res_dt = deck.real_if_defined("RES_DT");
+  double next_restart = res_dt ? state.time + *res_dt : std::numeric_limits<double>::infinity();
+  const long nlog = deck.integer("NLOG");
+  const bool full_log = deck.logical("FULL_LOG");
+  const double progress_interval = deck.real("PROGRESS_INTERVAL");
+  const long max_steps = deck.defined("MAX_STEPS") ? deck.integer("MAX_STEPS") : -1;  // -1: no limit
+  const bool check_wallclock = deck.logical("CHK_BATCHQ_END");
+  const double wallclock_budget = deck.real("BATCH_WALLCLOCK") - deck.real("TERM_BUFFER");
+  const std::filesystem::path stop_file = options.run_dir / kStopFileName;
+
+  const auto save_restart = [&] {
+    try {
+      write_restart(restart_file, RunState{ctx.time, ctx.dt, ctx.nstep}, run_name);
+      log.write(LogLevel::Info, "restart written at t = " + sci(ctx.time) + " s: " + restart_file.filename().string());
+      return true;
+    } catch (const RestartError& e) {
+      log.write(LogLevel::Error, e.what());
+      return false;
+    }
+  };
+
+  try {
+    if (!call(&usr::Module::usr0, "usr0")) return 1;
+
+    const double start_time = ctx.time;
+    const Clock::time_point loop_start = Clock::now();
+    Clock::time_point last_progress = loop_start;
+    long steps_this_run = 0;
+    std::string stop_reason = "reached TSTOP";
+    while (ctx.time + 0.1 * ctx.dt < ctx.tstop) {
+      // The last step lands on TSTOP exactly rather than overshooting it.
+      const double dt_nominal = ctx.dt;
+      if (ctx.time + ctx.dt > ctx.tstop) ctx.dt = ctx.tstop - ctx.time;
+
+      if (!call(&usr::Module::usr1, "usr1")) return 1;
+      for (const auto& stage : stages) {
+        if (!stage->iterates()) continue;
+        IterationResult result = IterationResult::NotConverged;
+        for (int it = 1; it <= options.max_outer_iterations && result == IterationResult::NotConverged; ++it) {
+          ctx.outer_iteration = it;
+          if (!call(&usr::Module::usr2, "usr2")) return 1;
+          result = stage->iterate(&ctx);
+        }
+        ctx.outer_iteration = 0;
+        if (result != IterationResult::Converged) {
+          log.write(LogLevel::Error, std::string(stage->name()) + " did not converge at t = " + sci(ctx.time) +
+                                         " s (" + (result == IterationResult::Diverged ? "diverged" : "iteration limit") +
+                                         "); the last restart file is kept");
+          return 1;
+        }
+      }
+      for (const auto& stage : stages)
+        if (!stage->iterates()) stage->advance(&ctx);
+      if (failed("step")) return 1;
+
+      ctx.time += ctx.dt;
+      ctx.dt = dt_nominal;
+      ++ctx.nstep;
+      ++steps_this_run;
+
+      if (ctx.nstep % nlog == 0)
+        log.write(full_log ? LogLevel::Status : LogLevel::Info,
+                  "t = " + sci(ctx.time) + " s  dt = " + sci(ctx.dt, 3) + " s  nstep = " + std::to_string(ctx.nstep));
+      if (seconds_since(last_progress) >= progress_interval) {
+        last_progress = Clock::now();
+        const double elapsed = seconds_since(loop_start);
+        const double rate = (ctx.time - start_time) / elapsed;  // simulated s per wall s
+        log.progress("t = " + sci(ctx.time) + " s  dt = " + sci(ctx.dt, 3) + " s  " +
+                     sci(static_cast<double>(steps_this_run) / elapsed, 3) + " steps/s  elapsed " +
+                     clock_text(seconds_since(wall_start)) + "  ETA " + clock_text((ctx.tstop - ctx.time) / rate));
+      }
+      if (ctx.time >= next_restart * (1.0 - 1e-12)) {
+        if (!save_restart()) return 1;
+        while (next_restart <= ctx.time * (1.0 + 1e-12)) next_restart += *res_dt;
+      }
+
+      if (g_signal != 0) {
+        stop_reason = std::string("signal ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") + " received";
+        break;
+      }
+      std::error_code ec;
+      if (std::filesystem::exists(stop_file, ec)) {
+        std::filesystem::remove(stop_file, ec);
+        stop_reason = std::string(kStopFileName) + " found (and removed)";
+        break;
+      }
+      if (ctx.stop_requested) {
+        stop_reason = "stop requested by a hook: " + ctx.stop_reason;
+        break;
+      }
+      if (max_steps >= 0 && steps_this_run >= max_steps) {
+        stop_reason = "MAX_STEPS = " + std::to_string(max_steps) + " steps done";
+        break;
+      }
+      if (check_wallclock && seconds_since(wall_start) >= wallclock_budget) {
+        stop_reason = "wall-clock limit BATCH_WALLCLOCK - TERM_BUFFER reached";
+        break;
+      }
+    }
+
+    if (!call(&usr::Module::usr3, "usr3")) return 1;
+    if (!save_restart()) return 1;
+    log.write(LogLevel::Status, "run " + run_name + " ended at t = " + sci(ctx.time) + " s after " +
+                                    std::to_string(ctx.nstep) + " steps: " + stop_reason + "; wall time " +
+                                    clock_text(seconds_since(wall_start)));
+  } catch (const std::exception& e) {
+    log.write(LogLevel::Error, std::string("the run stopped: ") + e.what() + " (the last restart file is kept)");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace tribofix::run

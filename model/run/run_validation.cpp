@@ -1,0 +1,95 @@
+#include "model/run/run_validation.h"
+
+#include <cctype>
+#include <cstdio>
+
+#include "model/input/validation.h"
+
+namespace tribofix::run {
+
+using input::location_of;
+
+namespace {
+// A value as a user would write it (1.0E-07, not 0.000000).
+std::string show(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%G", value);
+  return buffer;
+}
+
+// Of two conflicting keywords, the one to blame: the one the user wrote (the later line if both).
+std::string later_of(const input::Deck& deck, const std::string& a, const std::string& b) {
+  const input::SourceLocation wa = deck.where(a);
+  const input::SourceLocation wb = deck.where(b);
+  if (wa.is_default()) return b;
+  if (wb.is_default()) return a;
+  if (wa.file != wb.file) return wa.file == "<command line>" ? a : b;
+  return wa.line >= wb.line ? a : b;
+}
+}  // namespace
+
+std::array<double, 3> gravity_vector(const input::Deck& deck) {
+  const bool components = deck.defined("GRAVITY_X") || deck.defined("GRAVITY_Y") || deck.defined("GRAVITY_Z");
+  if (!components) return {0.0, -deck.real("GRAVITY"), 0.0};
+  return {deck.real_if_defined("GRAVITY_X").value_or(0.0), deck.real_if_defined("GRAVITY_Y").value_or(0.0),
+          deck.real_if_defined("GRAVITY_Z").value_or(0.0)};
+}
+
+void validate_run_control(const input::Deck& deck, const std::string& file, input::Diagnostics& diagnostics) {
+  const auto error = [&](const std::string& keyword, const std::string& message) {
+    diagnostics.error(location_of(deck, keyword, file), keyword, message);
+  };
+
+  if (deck.defined("RUN_NAME")) {
+    const std::string name = deck.string("RUN_NAME");
+    bool safe = !name.empty() && name.size() <= 60 && name.front() != '.' && name.front() != '-';
+    for (char c : name) safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
+    if (!safe)
+      error("RUN_NAME", "'" + name + "' cannot name output files; expected 1 to 60 letters, digits, '_', '-' "
+                        "or '.', not starting with '.' or '-' (outputs are written in the run folder only)");
+  }
+  if (deck.defined("RUN_TYPE") && deck.string("RUN_TYPE") == "RESTART_2")
+    error("RUN_TYPE", "RESTART_2 (a new run started from another run's restart) is not implemented yet; "
+                      "use 'NEW' or 'RESTART_1'");
+  if (deck.defined("UNITS") && deck.string("UNITS") == "CGS")
+    error("UNITS", "CGS units are not supported (MFIX deprecated them too); convert the file to SI: lengths "
+                   "cm -> m (x0.01), densities g/cm^3 -> kg/m^3 (x1000), viscosities poise -> Pa.s (x0.1), "
+                   "pressures barye -> Pa (x0.1), gravity 980.665 cm/s^2 -> 9.80665 m/s^2, stiffness "
+                   "dyne/cm -> N/m (x0.001), then set UNITS = 'SI'");
+  if (!deck.defined("DT"))
+    error("DT", "DT is undefined, which MFIX reads as a steady-state run; TriboFIX runs transient only: "
+                "give DT, e.g. DT = 1.0E-4");
+  if (!deck.defined("TSTOP"))
+    error("TSTOP", "required keyword missing: the stop time of the run, e.g. TSTOP = 1.0");
+  if (deck.defined("TSTOP") && deck.real("TSTOP") < deck.real("TIME"))
+    error("TSTOP", "TSTOP = " + show(deck.real("TSTOP")) + " is before TIME = " +
+                       show(deck.real("TIME")) + "; expected TSTOP >= TIME");
+  if (deck.real("DT_MIN") > deck.real("DT_MAX"))
+    error(later_of(deck, "DT_MIN", "DT_MAX"),
+          "conflicting keywords: DT_MIN = " + show(deck.real("DT_MIN")) + " is larger than DT_MAX = " +
+              show(deck.real("DT_MAX")) + "; expected DT_MIN <= DT_MAX");
+  if (deck.defined("DT") && deck.real("DT") < deck.real("DT_MIN"))
+    error("DT", "DT = " + show(deck.real("DT")) + " is below DT_MIN = " + show(deck.real("DT_MIN")) +
+                    "; expected DT >= DT_MIN (or lower DT_MIN)");
+  if (deck.defined("DT") && deck.real("DT") > deck.real("DT_MAX"))
+    error("DT", "DT = " + show(deck.real("DT")) + " is above DT_MAX = " + show(deck.real("DT_MAX")) +
+                    "; expected DT <= DT_MAX (or raise DT_MAX)");
+
+  const bool components = deck.defined("GRAVITY_X") || deck.defined("GRAVITY_Y") || deck.defined("GRAVITY_Z");
+  if (components && !deck.where("GRAVITY").is_default()) {
+    const char* component = deck.defined("GRAVITY_X") ? "GRAVITY_X" : deck.defined("GRAVITY_Y") ? "GRAVITY_Y" : "GRAVITY_Z";
+    error("GRAVITY", std::string("conflicting keywords: GRAVITY and ") + component + " (at " +
+                         location_of(deck, component, file).to_string() +
+                         ") are both given; give either GRAVITY (applied as -y) or the components GRAVITY_X/Y/Z");
+  }
+  if (deck.logical("CHK_BATCHQ_END") && deck.real("TERM_BUFFER") >= deck.real("BATCH_WALLCLOCK"))
+    error(later_of(deck, "TERM_BUFFER", "BATCH_WALLCLOCK"),
+          "conflicting keywords: TERM_BUFFER = " + show(deck.real("TERM_BUFFER")) +
+              " s >= BATCH_WALLCLOCK = " + show(deck.real("BATCH_WALLCLOCK")) +
+              " s leaves no time to run; expected TERM_BUFFER < BATCH_WALLCLOCK");
+  if (deck.defined("USR_LIBRARY") && !deck.logical("CALL_USR"))
+    error("USR_LIBRARY", "conflicting keywords: USR_LIBRARY is given but CALL_USR = .F., so it would never be "
+                         "loaded; set CALL_USR = .T. or remove USR_LIBRARY");
+}
+
+}  // namespace tribofix::run
