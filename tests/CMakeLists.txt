@@ -1,0 +1,21 @@
+# Tests: unit/ (GoogleTest on the core library), cli/ (the real executable: --check, overrides,
+# the bad-input suite, run control), usr/ (case plugins in C++ and Fortran).
+# Labels: "unit", "cli", "usr". Long validations (later issues) get the label "long", which
+# scripts/test.sh leaves out unless asked (scripts/test.sh --long).
+include(GoogleTest)
+
+file(GLOB TRIBOFIX_UNIT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
+add_executable(test_unit ${TRIBOFIX_UNIT_TESTS})
+target_link_libraries(test_unit PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+gtest_discover_tests(test_unit PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+file(GLOB TRIBOFIX_CLI_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
+add_executable(test_cli ${TRIBOFIX_CLI_TESTS})
+target_link_libraries(test_cli PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE
+  TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+  TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cli tribofix)
+gtest_discover_tests(test_cli PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(usr)
