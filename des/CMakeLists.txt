@@ -1,0 +1,1 @@
+# des/: discrete elements (DEM issue). Sources are added to tribofix_core here.

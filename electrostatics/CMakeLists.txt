@@ -1,0 +1,1 @@
+# electrostatics/: built-in modules written only against usr/ (electrostatics issue).
