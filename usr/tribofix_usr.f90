@@ -71,6 +71,7 @@ module tribofix_usr
     integer(c_int) :: status = 0          ! TFX_KW_IMPLEMENTED ...
     type(c_ptr) :: note = c_null_ptr
     integer(c_int) :: flags = 0           ! TFX_KW_KEEP_CASE, TFX_KW_REQUIRED
+    type(c_ptr) :: accepted = c_null_ptr  ! TFX_KW_IGNORED: the harmless values
   end type tfx_keyword_spec
 
   ! The hook signature (tfx_hook_fn), e.g. for procedure(tfx_hook_fn), pointer :: p.

@@ -65,6 +65,10 @@ typedef struct {
   tfx_keyword_status status;
   const char* note;          /* deprecated: replacement; ignored/not implemented: why */
   int flags;                 /* TFX_KW_KEEP_CASE | TFX_KW_REQUIRED */
+  const char* accepted;      /* TFX_KW_IGNORED only: the values TriboFIX already behaves as
+                                ("'.FALSE.'", "'NONE'", '|' separated, mfix.dat syntax); any other
+                                value is an error, since it asks for a model TriboFIX lacks.
+                                NULL = every value is accepted (with the warning). */
 } tfx_keyword_spec;
 
 /* ---- the run context ---- */

@@ -171,6 +171,12 @@ void KeywordRegistry::add(std::span<const tfx_keyword_spec> table, std::string_v
     kw.range = parse_range(row);
     kw.allowed = split_words(row.allowed ? row.allowed : "");
     kw.defaults = parse_defaults(kw);
+    for (const std::string& word : split_words(row.accepted ? row.accepted : "")) {
+      LiteralResult lit = parse_literal(word, kw.type(), false);
+      if (!lit.value) bad_row(row, "accepted value '" + word + "' is not " + lit.expected);
+      kw.accepted.push_back(*lit.value);
+    }
+    if (!kw.accepted.empty() && row.status != TFX_KW_IGNORED) bad_row(row, "accepted values on a keyword that is not ignored");
     kw.origin = std::string(origin);
     for (const Value& v : kw.defaults) {
       if (const double* d = std::get_if<double>(&v); d && !kw.range.contains(*d))

@@ -39,6 +39,7 @@ struct Keyword {
   NumericRange range;
   std::vector<std::string> allowed;  // upper case; empty = any string
   std::vector<Value> defaults;       // empty = UNDEFINED; one value = every element
+  std::vector<Value> accepted;       // IGNORED keywords: values that are harmless; empty = all
   std::string origin;                // which table it came from ("mfix", a module name, ...)
 
   tfx_keyword_type type() const { return spec->type; }

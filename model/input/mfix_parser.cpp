@@ -1,5 +1,6 @@
 #include "model/input/mfix_parser.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <fstream>
@@ -484,9 +485,23 @@ void apply(const Assignment& a, const LineContext& ctx) {
     }
     for (std::size_t n = 0; n < values.size(); ++n) elements.push_back(Deck::index_at(*kw, first + n));
   }
-  if (kw->status() == TFX_KW_IGNORED)
+  if (kw->status() == TFX_KW_IGNORED && !kw->accepted.empty()) {
+    // Only the values TriboFIX already behaves as are harmless: the others ask for a model
+    // that is not here, and running on would silently change the physics.
+    for (const Value& v : values) {
+      if (std::find(kw->accepted.begin(), kw->accepted.end(), v) != kw->accepted.end()) continue;
+      std::string accepted;
+      for (const Value& harmless : kw->accepted)
+        accepted += (accepted.empty() ? "" : " or ") + to_mfix_syntax(harmless);
+      ctx.error(kw->name, "MFIX keyword " + kw->name + " = " + to_mfix_syntax(v) + " is not implemented here" +
+                              (note.empty() ? "" : " (" + note + ")") + "; TriboFIX runs as with " + kw->name +
+                              " = " + accepted);
+      return;
+    }
+  } else if (kw->status() == TFX_KW_IGNORED) {
     ctx.warning(kw->name, "MFIX keyword accepted but has no effect here" +
                               (note.empty() ? std::string() : ": " + note));
+  }
   for (std::size_t n = 0; n < elements.size(); ++n) {
     const std::optional<SourceLocation> previous = ctx.deck->set(*kw, elements[n], values[n], ctx.where);
     if (previous && !ctx.command_line && !previous->is_default() && previous->file == ctx.where.file)

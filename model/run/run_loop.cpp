@@ -136,7 +136,9 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
 
   const auto failed = [&](const std::string& where) {
     if (!ctx.failed) return false;
-    log.write(LogLevel::Error, where + ": " + ctx.failure + " (the last restart file, if any, is kept)");
+    // The failure may quote a compiler's output over several lines: the note goes on its own.
+    log.write(LogLevel::Error, where + ": " + ctx.failure);
+    log.write(LogLevel::Error, "the run stopped; the last restart file, if any, is kept");
     return true;
   };
 

@@ -29,9 +29,10 @@ std::string later_of(const input::Deck& deck, const std::string& a, const std::s
 }  // namespace
 
 std::array<double, 3> gravity_vector(const input::Deck& deck) {
-  const bool components = deck.defined("GRAVITY_X") || deck.defined("GRAVITY_Y") || deck.defined("GRAVITY_Z");
-  if (!components) return {0.0, -deck.real("GRAVITY"), 0.0};
-  return {deck.real_if_defined("GRAVITY_X").value_or(0.0), deck.real_if_defined("GRAVITY_Y").value_or(0.0),
+  // MFIX resolves each component on its own: GRAVITY_X = 0, GRAVITY_Y = -GRAVITY, GRAVITY_Z = 0
+  // unless given.
+  return {deck.real_if_defined("GRAVITY_X").value_or(0.0),
+          deck.real_if_defined("GRAVITY_Y").value_or(-deck.real("GRAVITY")),
           deck.real_if_defined("GRAVITY_Z").value_or(0.0)};
 }
 
@@ -75,12 +76,15 @@ void validate_run_control(const input::Deck& deck, const std::string& file, inpu
     error("DT", "DT = " + show(deck.real("DT")) + " is above DT_MAX = " + show(deck.real("DT_MAX")) +
                     "; expected DT <= DT_MAX (or raise DT_MAX)");
 
-  const bool components = deck.defined("GRAVITY_X") || deck.defined("GRAVITY_Y") || deck.defined("GRAVITY_Z");
-  if (components && !deck.where("GRAVITY").is_default()) {
-    const char* component = deck.defined("GRAVITY_X") ? "GRAVITY_X" : deck.defined("GRAVITY_Y") ? "GRAVITY_Y" : "GRAVITY_Z";
-    error("GRAVITY", std::string("conflicting keywords: GRAVITY and ") + component + " (at " +
-                         location_of(deck, component, file).to_string() +
-                         ") are both given; give either GRAVITY (applied as -y) or the components GRAVITY_X/Y/Z");
+  if (deck.defined("GRAVITY_Y") && !deck.where("GRAVITY").is_default())
+    error("GRAVITY", "conflicting keywords: GRAVITY and GRAVITY_Y (at " + location_of(deck, "GRAVITY_Y", file).to_string() +
+                         ") are both given, and GRAVITY_Y wins; give one of them");
+  if ((deck.defined("GRAVITY_X") || deck.defined("GRAVITY_Z")) && !deck.defined("GRAVITY_Y")) {
+    const char* component = deck.defined("GRAVITY_X") ? "GRAVITY_X" : "GRAVITY_Z";
+    diagnostics.warning(location_of(deck, component, file), component,
+                        std::string(component) + " is given but GRAVITY_Y is not, so GRAVITY_Y = -GRAVITY = " +
+                            show(-deck.real("GRAVITY")) + " m/s^2 applies too (MFIX's rule); set GRAVITY_Y = 0.0 "
+                            "if gravity has no y part");
   }
   if (deck.logical("CHK_BATCHQ_END") && deck.real("TERM_BUFFER") >= deck.real("BATCH_WALLCLOCK"))
     error(later_of(deck, "TERM_BUFFER", "BATCH_WALLCLOCK"),

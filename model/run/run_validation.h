@@ -12,7 +12,8 @@ namespace tribofix::run {
 void validate_run_control(const input::Deck& deck, const std::string& input_file,
                           input::Diagnostics& diagnostics);
 
-// Gravity vector from GRAVITY_X/Y/Z, or (0, -GRAVITY, 0) when none is given (MFIX rule).
+// Gravity vector, each component resolved as MFIX does: GRAVITY_X or 0, GRAVITY_Y or -GRAVITY,
+// GRAVITY_Z or 0.
 std::array<double, 3> gravity_vector(const input::Deck& deck);
 
 }  // namespace tribofix::run

@@ -45,7 +45,7 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
     } else {
       const PluginBuild build = build_case_plugin(case_dir, tfx_run_dir(ctx));
       library = build.library;
-      std::string message = std::string(build.rebuilt ? "built" : "up to date: ") + " " + library.string() + " from";
+      std::string message = std::string(build.rebuilt ? "built " : "up to date, not rebuilt: ") + library.string() + " from";
       for (const auto& source : build.sources) message += " " + source.filename().string();
       tfx_log(ctx, 2, message.c_str());
     }

@@ -269,3 +269,21 @@ TEST(Override, SameValidationAsTheFile) {
   ASSERT_EQ(p.diagnostics.error_count(), 1);
   EXPECT_EQ(p.diagnostics.all()[0].format(), "<command line>:2: DT: value -1 is out of range; expected a value in (0,)");
 }
+
+TEST(Parser, IgnoredSwitchRefusesAValueThatAsksForAMissingModel) {
+  const tfx_keyword_spec table[] = {
+      {.name = "ENERGY", .type = TFX_KW_LOGICAL, .shape = "", .unit = "", .default_value = ".TRUE.", .range = "",
+       .allowed = "", .category = "t", .doc = "switch", .status = TFX_KW_IGNORED, .note = "isothermal", .flags = 0,
+       .accepted = ".FALSE."}};
+  tribofix::input::KeywordRegistry registry;
+  registry.add(table, "t");
+  tribofix::input::Deck deck(registry);
+  tribofix::input::Diagnostics diagnostics;
+  tribofix::input::parse_mfix_text("ENERGY = .F.\nENERGY = .T.\n", "case.dat", deck, diagnostics);
+  ASSERT_EQ(diagnostics.error_count(), 1);
+  EXPECT_EQ(diagnostics.all().back().format(),
+            "case.dat:2: ENERGY: MFIX keyword ENERGY = .TRUE. is not implemented here (isothermal); TriboFIX runs as "
+            "with ENERGY = .FALSE.");
+  // The harmless value needs no warning: it is what TriboFIX does.
+  EXPECT_EQ(diagnostics.all().size(), 1u);
+}

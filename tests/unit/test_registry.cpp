@@ -80,12 +80,12 @@ TEST(Registry, EveryRowHasDocAndCategoryAndDeprecatedRowsNameAReplacement) {
 TEST(Registry, MalformedRowsAreRejected) {
   const tfx_keyword_spec bad_default[] = {{.name = "X", .type = TFX_KW_REAL, .shape = "", .unit = "",
                                            .default_value = "2.0", .range = "[0,1]", .allowed = "", .category = "c",
-                                           .doc = "d", .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0}};
+                                           .doc = "d", .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr}};
   input::KeywordRegistry r1;
   EXPECT_THROW(r1.add(bad_default, "t"), std::logic_error);
   const tfx_keyword_spec lower_case[] = {{.name = "x", .type = TFX_KW_REAL, .shape = "", .unit = "",
                                           .default_value = nullptr, .range = "", .allowed = "", .category = "c",
-                                          .doc = "d", .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0}};
+                                          .doc = "d", .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr}};
   input::KeywordRegistry r2;
   EXPECT_THROW(r2.add(lower_case, "t"), std::logic_error);
   input::KeywordRegistry r3;

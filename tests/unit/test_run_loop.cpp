@@ -8,6 +8,7 @@
 #include "model/run/module_table.h"
 #include "model/run/restart_file.h"
 #include "model/run/run_loop.h"
+#include "model/run/run_validation.h"
 
 namespace fs = std::filesystem;
 using namespace tribofix;
@@ -185,4 +186,18 @@ TEST(RestartFile, RoundTripAndRejectsGarbage) {
   EXPECT_THROW(run::read_restart(dir / "bad_RES.h5"), run::RestartError);
   EXPECT_THROW(run::read_restart(dir / "missing_RES.h5"), run::RestartError);
   fs::remove_all(dir);
+}
+
+TEST(Gravity, EachComponentResolvedAsMfixDoes) {
+  const input::KeywordRegistry registry = run::build_registry();
+  const auto gravity = [&](const std::string& text) {
+    input::Deck deck(registry);
+    input::Diagnostics diagnostics;
+    input::parse_mfix_text(text, "mfix.dat", deck, diagnostics);
+    return run::gravity_vector(deck);
+  };
+  EXPECT_EQ(gravity(""), (std::array<double, 3>{0.0, -9.80665, 0.0}));
+  EXPECT_EQ(gravity("GRAVITY = 9.81\n"), (std::array<double, 3>{0.0, -9.81, 0.0}));
+  EXPECT_EQ(gravity("GRAVITY_Y = 0.0 GRAVITY_X = -1.0\n"), (std::array<double, 3>{-1.0, 0.0, 0.0}));
+  EXPECT_EQ(gravity("GRAVITY_Z = -2.0\n"), (std::array<double, 3>{0.0, -9.80665, -2.0}));  // MFIX's rule
 }
