@@ -1,0 +1,105 @@
+// Neighbour search: linked cells + a Verlet list with a skin (issue 3 item 4).
+//
+// The list holds every pair (i, j) with |x_i - x_j| < r_i + r_j + skin, each pair once (half
+// list, CSR by i). It is rebuilt when the largest displacement since the last build exceeds half
+// the skin (so no contact can be missed in between), or every NEIGHBOR_SEARCH_N substeps when
+// that is asked for. At a rebuild the particles may be re-sorted by cell for memory locality.
+//
+// Per-pair payloads (the tangential spring of a contact, its maximum overlap, ...) live here,
+// aligned with the pair slots, and are carried across rebuilds and re-sorts by particle id, so
+// a contact keeps its history for as long as the pair stays in the list.
+//
+// No allocation in steady state: buffers grow at rebuilds only (capacity is kept).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "des/particle_store.h"
+
+namespace tribofix::des {
+
+struct SearchBox {
+  std::array<double, 3> lo{0.0, 0.0, 0.0};
+  std::array<double, 3> hi{1.0, 1.0, 1.0};
+};
+
+class NeighborList {
+ public:
+  struct Settings {
+    double skin = 0.0;            // m, added to r_i + r_j; > 0
+    long rebuild_interval = 0;    // rebuild at least every n substeps; 0 = displacement only
+    long sort_interval = 20;      // re-sort particles by cell every n rebuilds; 0 = never
+  };
+  struct Stats {
+    long builds = 0;
+    long sorts = 0;
+    std::size_t pairs = 0;
+  };
+
+  NeighborList() = default;
+  explicit NeighborList(Settings settings) : settings_(settings) {}
+
+  // A per-pair payload of `width` doubles; returns its handle. Register before the first build.
+  std::size_t add_pair_payload(std::size_t width);
+  double* payload(std::size_t handle);
+  std::size_t payload_width(std::size_t handle) const;
+
+  // Builds the list from scratch (may re-sort the particles: permutes every column of store).
+  void build(ParticleStore& store, const SearchBox& box);
+  // The next build re-sorts the particles whatever the interval (restart points).
+  void request_sort() { builds_since_sort_ = 0; }
+  // Rebuilds when needed (displacement > skin/2, or the interval); true when it rebuilt.
+  bool update(ParticleStore& store, const SearchBox& box, long substep);
+
+  // Pairs of particle i: partners()[offsets()[i] .. offsets()[i+1]), slot = position in partners().
+  std::span<const std::uint32_t> offsets() const { return offsets_; }
+  std::span<const std::uint32_t> partners() const { return partners_; }
+  std::size_t pair_count() const { return partners_.size(); }
+
+  const Settings& settings() const { return settings_; }
+  const Stats& stats() const { return stats_; }
+  std::size_t bytes() const;  // memory held, for the benchmark's bytes per particle
+
+ private:
+  bool displaced_beyond_half_skin(const ParticleStore& store) const;
+  void setup_grid(const ParticleStore& store, const SearchBox& box);
+  void bin_particles(const ParticleStore& store);
+  void collect_carried_payloads();
+  void build_pairs(const ParticleStore& store);
+  void restore_payloads();
+
+  Settings settings_;
+  Stats stats_;
+  long builds_since_sort_ = 0;  // 0: the next build sorts
+  bool built_ = false;
+  std::size_t n_built_ = 0;            // particle count at the last build
+  long last_build_substep_ = 0;        // substep of the last build (set by update())
+  bool substep_unknown_ = true;        // build() was called directly: take the next substep
+  std::vector<std::uint32_t> offsets_;
+  std::vector<std::uint32_t> partners_;
+  // Positions and ids at the last build (displacement check; payload keys by id).
+  std::vector<double> x0_, y0_, z0_;
+  std::vector<std::int64_t> ids_;
+  // Payloads: width and data (slot-major, width doubles a slot) per handle.
+  std::vector<std::size_t> payload_widths_;
+  std::vector<std::vector<double>> payloads_;
+  // Carrying across a rebuild: the old slots with a non-zero payload, as (min id, max id) keys,
+  // their values (all handles, packed), and an open-addressing table key -> carried entry.
+  std::vector<std::uint64_t> carry_keys_;
+  std::vector<double> carry_values_;
+  std::vector<std::uint64_t> table_keys_;
+  std::vector<std::uint32_t> table_entries_;
+  // Linked cells: grid, cell of each particle, particles of each cell (counting sort, CSR).
+  std::array<std::uint32_t, 3> cells_{1, 1, 1};
+  std::array<double, 3> grid_lo_{0.0, 0.0, 0.0};
+  std::array<double, 3> inv_cell_width_{0.0, 0.0, 0.0};
+  std::vector<std::uint32_t> cell_of_;
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> cell_particles_;
+};
+
+}  // namespace tribofix::des
