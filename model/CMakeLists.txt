@@ -22,6 +22,7 @@ target_sources(tribofix_core PRIVATE
   run/run_loop.cpp
   run/run_validation.cpp
   run/usr_plugin_module.cpp
+  run/dem_step.cpp
   run/command_line.cpp
 )
 

@@ -19,3 +19,23 @@ add_dependencies(test_cli tribofix)
 gtest_discover_tests(test_cli PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(usr)
+
+# DEM tests: tests/des/*.cpp (fast, label "des") and tests/des/long/*.cpp (validations that take
+# minutes, label "long": scripts/test.sh --long).
+file(GLOB TRIBOFIX_DES_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/des/*.cpp")
+if(TRIBOFIX_DES_TESTS)
+  add_executable(test_des ${TRIBOFIX_DES_TESTS})
+  target_link_libraries(test_des PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+  target_include_directories(test_des PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_des PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                              TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_des tribofix)
+  gtest_discover_tests(test_des PROPERTIES LABELS des DISCOVERY_TIMEOUT 60)
+endif()
+file(GLOB TRIBOFIX_DES_LONG_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/des/long/*.cpp")
+if(TRIBOFIX_DES_LONG_TESTS)
+  add_executable(test_des_long ${TRIBOFIX_DES_LONG_TESTS})
+  target_link_libraries(test_des_long PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+  target_include_directories(test_des_long PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(test_des_long PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
+endif()

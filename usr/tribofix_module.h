@@ -29,6 +29,11 @@ class Module {
   virtual void usr1_des(tfx_context*) {}
   virtual void usr2_des(tfx_context*) {}
   virtual void usr3_des(tfx_context*) {}
+
+  // Contact events of one DEM substep (begin / ongoing / end), delivered as one array. Only
+  // modules that return true from wants_contact_events() make the DEM collect them.
+  virtual bool wants_contact_events() const { return false; }
+  virtual void contact_events(tfx_context*, const tfx_contact_event*, std::size_t) {}
 };
 
 struct ModuleEntry {

@@ -88,8 +88,58 @@ module tribofix_usr
   public :: tfx_run_name, tfx_run_dir, tfx_case_dir
   public :: tfx_keyword_real, tfx_keyword_integer, tfx_keyword_logical, tfx_keyword_string
   public :: tfx_usr_c, tfx_log, tfx_fail, tfx_request_stop, tfx_plugin_abi_version
+  public :: tfx_particle_count, tfx_particle_column, tfx_particle_ids, tfx_particle_phases
+  public :: tfx_particle_add_column, tfx_dtsolid, tfx_des_time
+  public :: tfx_particle_column_f, tfx_particle_add_column_f
 
   interface
+    ! ---- particles (DEM runs; count 0 otherwise), see tribofix_usr.h ----
+    function tfx_particle_count(ctx) bind(C, name="tfx_particle_count") result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: ctx
+      integer(c_size_t) :: n
+    end function tfx_particle_count
+
+    function tfx_particle_column(ctx, name) bind(C, name="tfx_particle_column") result(p)
+      import :: c_ptr, c_char
+      type(c_ptr), value :: ctx
+      character(kind=c_char), dimension(*), intent(in) :: name
+      type(c_ptr) :: p
+    end function tfx_particle_column
+
+    function tfx_particle_ids(ctx) bind(C, name="tfx_particle_ids") result(p)
+      import :: c_ptr
+      type(c_ptr), value :: ctx
+      type(c_ptr) :: p
+    end function tfx_particle_ids
+
+    function tfx_particle_phases(ctx) bind(C, name="tfx_particle_phases") result(p)
+      import :: c_ptr
+      type(c_ptr), value :: ctx
+      type(c_ptr) :: p
+    end function tfx_particle_phases
+
+    function tfx_particle_add_column(ctx, name, initial_value) bind(C, name="tfx_particle_add_column") &
+        result(status)
+      import :: c_ptr, c_char, c_double, c_int
+      type(c_ptr), value :: ctx
+      character(kind=c_char), dimension(*), intent(in) :: name
+      real(c_double), value :: initial_value
+      integer(c_int) :: status
+    end function tfx_particle_add_column
+
+    function tfx_dtsolid(ctx) bind(C, name="tfx_dtsolid") result(dt)
+      import :: c_ptr, c_double
+      type(c_ptr), value :: ctx
+      real(c_double) :: dt
+    end function tfx_dtsolid
+
+    function tfx_des_time(ctx) bind(C, name="tfx_des_time") result(t)
+      import :: c_ptr, c_double
+      type(c_ptr), value :: ctx
+      real(c_double) :: t
+    end function tfx_des_time
+
     function tfx_time(ctx) bind(C, name="tfx_time") result(t)
       import :: c_ptr, c_double
       type(c_ptr), value :: ctx
@@ -271,6 +321,30 @@ contains
       s(m:m) = chars(m)
     end do
   end function tfx_f_string
+
+  ! A particle column as a Fortran array (MFIX-like: des_pos_new(:,1) is column "x" here):
+  ! real(c_double), pointer :: x(:);  call tfx_particle_column_f(ctx, "x", x). x is null when the
+  ! column does not exist. Fetch again in every hook call (a neighbour rebuild may re-sort).
+  subroutine tfx_particle_column_f(ctx, name, column)
+    type(c_ptr), intent(in) :: ctx
+    character(len=*), intent(in) :: name
+    real(c_double), pointer, intent(out) :: column(:)
+    type(c_ptr) :: p
+    p = tfx_particle_column(ctx, tfx_c_string(name))
+    if (c_associated(p)) then
+      call c_f_pointer(p, column, [int(tfx_particle_count(ctx))])
+    else
+      nullify(column)
+    end if
+  end subroutine tfx_particle_column_f
+
+  function tfx_particle_add_column_f(ctx, name, initial_value) result(status)
+    type(c_ptr), intent(in) :: ctx
+    character(len=*), intent(in) :: name
+    real(c_double), intent(in) :: initial_value
+    integer(c_int) :: status
+    status = tfx_particle_add_column(ctx, tfx_c_string(name), initial_value)
+  end function tfx_particle_add_column_f
 
   function tfx_run_name_f(ctx) result(s)
     type(c_ptr), intent(in) :: ctx

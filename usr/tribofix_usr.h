@@ -21,6 +21,7 @@
 #define TRIBOFIX_USR_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -114,6 +115,38 @@ void tfx_log(const tfx_context* ctx, int level, const char* message);
 void tfx_fail(tfx_context* ctx, const char* message);
 /* Ask for a clean stop at the end of the current step (as the MFIX.STOP file does). */
 void tfx_request_stop(tfx_context* ctx, const char* reason);
+
+/* ---- particles (DEM runs; count 0 otherwise) ----
+ * Columns are named: "x" "y" "z" "vx" "vy" "vz" "wx" "wy" "wz" "fx" "fy" "fz" "tx" "ty" "tz"
+ * "radius" "mass" "inverse_mass" "inverse_inertia", plus runtime columns added by modules or by
+ * DES_USR_VAR_SIZE ("des_usr_var(1)" ...). Pointers stay valid until the next neighbour rebuild
+ * (which may re-sort particles): fetch them again in every hook call. In usr1_des, add forces
+ * to "fx".."fz" (and torques to "tx".."tz"): they are integrated right after. */
+size_t tfx_particle_count(const tfx_context* ctx);
+double* tfx_particle_column(tfx_context* ctx, const char* name);       /* NULL: no such column */
+const int64_t* tfx_particle_ids(const tfx_context* ctx);     /* global ids, 1-based */
+const int64_t* tfx_particle_phases(const tfx_context* ctx);  /* solids phase, 1-based */
+/* Adds a real column (no-op returning 0 if it exists); call from usr0 or usr0_des. 0 = ok. */
+int tfx_particle_add_column(tfx_context* ctx, const char* name, double initial_value);
+double tfx_dtsolid(const tfx_context* ctx); /* current DEM substep, s (0 without DEM) */
+double tfx_des_time(const tfx_context* ctx); /* time at the current DEM substep, s */
+
+/* ---- contact events (what tribocharging needs; MFIX has no such hook) ----
+ * Delivered once per DEM substep, after the contact forces, as one array: every contact that
+ * began, continued or ended in that substep. j_id < 0 means a wall: -1..-6 are the box faces
+ * x-, x+, y-, y+, z-, z+ (a wall BC region adds its own number). */
+enum { TFX_CONTACT_BEGIN = 0, TFX_CONTACT_ONGOING = 1, TFX_CONTACT_END = 2 };
+typedef struct {
+  int kind;              /* TFX_CONTACT_BEGIN / _ONGOING / _END */
+  int wall;              /* 0 for particle-particle, else the wall number (1..) */
+  int64_t i_id, j_id;    /* global ids; j_id = -wall for walls */
+  size_t i, j;           /* current indices into the particle columns (j unused for walls) */
+  double overlap;        /* m, > 0 in contact (last value for END) */
+  double max_overlap;    /* m, largest overlap of this contact so far */
+  double normal[3];      /* unit normal from i to j (into the wall) */
+  double relative_velocity[3]; /* of i relative to j at the contact point, m/s */
+} tfx_contact_event;
+typedef void (*tfx_contact_hook_fn)(tfx_context* ctx, const tfx_contact_event* events, size_t count);
 
 /* Hook signature. */
 typedef void (*tfx_hook_fn)(tfx_context* ctx);

@@ -9,6 +9,7 @@
 
 #include "model/input/keyword_docs.h"
 #include "model/input/mfix_parser.h"
+#include "model/run/dem_step.h"
 #include "model/run/module_table.h"
 #include "model/run/plugin_builder.h"
 #include "model/run/plugin_loader.h"
@@ -223,7 +224,9 @@ int tribofix_main(int argc, char** argv) {
   options.input_file = cl.input_file;
   options.run_dir = std::filesystem::current_path();
   options.console_level = cl.level;
-  return run_simulation(deck, options);
+  std::vector<std::unique_ptr<StepStage>> stages;
+  if (auto dem = make_dem_step(deck, cl.input_file, options.run_dir)) stages.push_back(std::move(dem));
+  return run_simulation(deck, options, std::move(stages));
 }
 
 }  // namespace tribofix::run

@@ -61,7 +61,7 @@ std::filesystem::path restart_path(const std::filesystem::path& run_dir, const s
 void write_restart(const std::filesystem::path& file, const RunState& state, const std::string& run_name,
                    const std::vector<const RestartSection*>& sections) {
   const std::filesystem::path temporary = file.string() + ".tmp." + std::to_string(::getpid());
-  {
+  try {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by us, not printed by HDF5
     Handle h5(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!h5.ok()) throw RestartError("cannot create the restart file " + temporary.string());
@@ -78,6 +78,11 @@ void write_restart(const std::filesystem::path& file, const RunState& state, con
       section->write(group.get());
     }
     if (H5Fflush(h5.get(), H5F_SCOPE_GLOBAL) < 0) throw RestartError("cannot flush " + temporary.string());
+  } catch (...) {
+    // The previous restart stays as it was; the half-written one goes.
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
   }
   sync_path(temporary, O_RDONLY);
   std::error_code ec;

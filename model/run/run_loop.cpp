@@ -61,6 +61,11 @@ double seconds_since(Clock::time_point start) {
 
 }  // namespace
 
+double initial_dt(const input::Deck& deck) {
+  if (deck.defined("DT")) return deck.real("DT");
+  return 0.0;  // pure granular runs without DT: the DEM stage sets DT = DTSOLID (MFIX)
+}
+
 std::vector<std::filesystem::path> previous_outputs(const std::filesystem::path& run_dir,
                                                     const std::string& run_name) {
   std::vector<std::filesystem::path> found;
@@ -97,10 +102,13 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
       return 1;
     }
   }
-  RunState state{deck.real("TIME"), deck.real("DT"), 0};
+  std::vector<RestartSection*> sections;
+  for (const auto& stage : stages)
+    for (RestartSection* section : stage->restart_sections()) sections.push_back(section);
+  RunState state{deck.real("TIME"), initial_dt(deck), 0};
   if (restart) {
     try {
-      state = read_restart(restart_file);
+      state = read_restart(restart_file, sections);
     } catch (const RestartError& e) {
       log.write(LogLevel::Error, std::string("RUN_TYPE = 'RESTART_1' needs the restart file of the previous run: ") +
                                      e.what());
@@ -162,6 +170,44 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
     return true;
   };
 
+  // The services stages use to reach the modules.
+  class Services final : public StageServices {
+   public:
+    Services(std::vector<std::unique_ptr<usr::Module>>& modules, tfx_context& ctx, RunLog& log)
+        : modules_(modules), ctx_(ctx), log_(log) {
+      for (const auto& m : modules_) wants_events_ = wants_events_ || m->wants_contact_events();
+    }
+    bool call_hooks(void (usr::Module::*hook)(tfx_context*)) override {
+      for (const auto& module : modules_) {
+        (module.get()->*hook)(&ctx_);
+        if (ctx_.failed) return false;
+      }
+      return true;
+    }
+    bool wants_contact_events() const override { return wants_events_; }
+    bool deliver_contact_events(const tfx_contact_event* events, std::size_t count) override {
+      for (const auto& module : modules_) {
+        if (!module->wants_contact_events()) continue;
+        module->contact_events(&ctx_, events, count);
+        if (ctx_.failed) return false;
+      }
+      return true;
+    }
+    void log(int level, const std::string& message) override {
+      log_.write(static_cast<LogLevel>(std::clamp(level, 0, 3)), message);
+    }
+
+   private:
+    std::vector<std::unique_ptr<usr::Module>>& modules_;
+    tfx_context& ctx_;
+    RunLog& log_;
+    bool wants_events_ = false;
+  };
+  Services services(modules, ctx, log);
+  for (const auto& stage : stages) {
+    stage->initialize(&ctx, services, restart);
+    if (failed(std::string("initialising ") + stage->name())) return 1;
+  }
   const SignalGuard signals;
   const std::optional<double> res_dt = deck.real_if_defined("RES_DT");
   double next_restart = res_dt ? state.time + *res_dt : std::numeric_limits<double>::infinity();
@@ -175,7 +221,12 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
 
   const auto save_restart = [&] {
     try {
-      write_restart(restart_file, RunState{ctx.time, ctx.dt, ctx.nstep}, run_name);
+      std::vector<const RestartSection*> parts;
+      for (const auto& stage : stages) {
+        stage->prepare_restart();
+        for (const RestartSection* section : stage->restart_sections()) parts.push_back(section);
+      }
+      write_restart(restart_file, RunState{ctx.time, ctx.dt, ctx.nstep}, run_name, parts);
       log.write(LogLevel::Info, "restart written at t = " + sci(ctx.time) + " s: " + restart_file.filename().string());
       return true;
     } catch (const RestartError& e) {
@@ -188,14 +239,17 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
     if (!call(&usr::Module::usr0, "usr0")) return 1;
 
     const double start_time = ctx.time;
+    double last_restart_time = -1.0;  // the final restart is not written twice at the same time
     const Clock::time_point loop_start = Clock::now();
     Clock::time_point last_progress = loop_start;
     long steps_this_run = 0;
     std::string stop_reason = "reached TSTOP";
     while (ctx.time + 0.1 * ctx.dt < ctx.tstop) {
-      // The last step lands on TSTOP exactly rather than overshooting it.
+      // The last step lands on TSTOP rather than overshooting it; an overshoot of round-off size
+      // is not corrected, so that a run stopped at T and continued takes the same steps as one
+      // that ran through T (bit-identical restarts).
       const double dt_nominal = ctx.dt;
-      if (ctx.time + ctx.dt > ctx.tstop) ctx.dt = ctx.tstop - ctx.time;
+      if (ctx.time + ctx.dt > ctx.tstop + 1e-9 * ctx.dt) ctx.dt = ctx.tstop - ctx.time;
 
       if (!call(&usr::Module::usr1, "usr1")) return 1;
       for (const auto& stage : stages) {
@@ -222,6 +276,8 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
       ctx.dt = dt_nominal;
       ++ctx.nstep;
       ++steps_this_run;
+      for (const auto& stage : stages) stage->end_step(&ctx);
+      if (failed("output")) return 1;
 
       if (ctx.nstep % nlog == 0)
         log.write(full_log ? LogLevel::Status : LogLevel::Info,
@@ -236,6 +292,7 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
       }
       if (ctx.time >= next_restart * (1.0 - 1e-12)) {
         if (!save_restart()) return 1;
+        last_restart_time = ctx.time;
         while (next_restart <= ctx.time * (1.0 + 1e-12)) next_restart += *res_dt;
       }
 
@@ -264,7 +321,7 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
     }
 
     if (!call(&usr::Module::usr3, "usr3")) return 1;
-    if (!save_restart()) return 1;
+    if (last_restart_time != ctx.time && !save_restart()) return 1;
     log.write(LogLevel::Status, "run " + run_name + " ended at t = " + sci(ctx.time) + " s after " +
                                     std::to_string(ctx.nstep) + " steps: " + stop_reason + "; wall time " +
                                     clock_text(seconds_since(wall_start)));

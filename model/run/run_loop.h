@@ -20,6 +20,10 @@ struct RunOptions {
   int max_outer_iterations = 500;    // MAX_NIT once the gas solver exists
 };
 
+// DT of a new run: the keyword, or 0 when it is undefined (a pure granular DEM run, whose DEM
+// stage then chooses it).
+double initial_dt(const input::Deck& deck);
+
 // Files of a previous run with this RUN_NAME in run_dir (RUN_NAME.* and RUN_NAME_*).
 std::vector<std::filesystem::path> previous_outputs(const std::filesystem::path& run_dir,
                                                     const std::string& run_name);

@@ -57,7 +57,8 @@ void validate_run_control(const input::Deck& deck, const std::string& file, inpu
                    "cm -> m (x0.01), densities g/cm^3 -> kg/m^3 (x1000), viscosities poise -> Pa.s (x0.1), "
                    "pressures barye -> Pa (x0.1), gravity 980.665 cm/s^2 -> 9.80665 m/s^2, stiffness "
                    "dyne/cm -> N/m (x0.001), then set UNITS = 'SI'");
-  if (!deck.defined("DT"))
+  const bool granular = deck.defined("RO_G0") && deck.real("RO_G0") == 0.0;
+  if (!deck.defined("DT") && !granular)
     error("DT", "DT is undefined, which MFIX reads as a steady-state run; TriboFIX runs transient only: "
                 "give DT, e.g. DT = 1.0E-4");
   if (!deck.defined("TSTOP"))

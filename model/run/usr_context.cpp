@@ -100,6 +100,37 @@ void tfx_fail(tfx_context* ctx, const char* message) {
   ctx->failed = true;
 }
 
+size_t tfx_particle_count(const tfx_context* ctx) {
+  return ctx && ctx->particles ? ctx->particles->size() : 0;
+}
+
+double* tfx_particle_column(tfx_context* ctx, const char* name) {
+  if (!ctx || !ctx->particles || !name) return nullptr;
+  const std::optional<std::size_t> column = ctx->particles->find_column(name);
+  return column ? ctx->particles->column(*column) : nullptr;
+}
+
+const int64_t* tfx_particle_ids(const tfx_context* ctx) {
+  return ctx && ctx->particles ? ctx->particles->integer(tribofix::des::Int::Id) : nullptr;
+}
+
+const int64_t* tfx_particle_phases(const tfx_context* ctx) {
+  return ctx && ctx->particles ? ctx->particles->integer(tribofix::des::Int::Phase) : nullptr;
+}
+
+int tfx_particle_add_column(tfx_context* ctx, const char* name, double initial_value) {
+  if (!ctx || !ctx->particles || !name || !*name) return TFX_UNKNOWN;
+  try {
+    ctx->particles->add_column(name, initial_value);
+    return TFX_OK;
+  } catch (...) {
+    return TFX_UNKNOWN;
+  }
+}
+
+double tfx_dtsolid(const tfx_context* ctx) { return ctx ? ctx->dtsolid : 0.0; }
+double tfx_des_time(const tfx_context* ctx) { return ctx ? ctx->des_time : 0.0; }
+
 void tfx_request_stop(tfx_context* ctx, const char* reason) {
   if (!ctx) return;
   ctx->stop_requested = true;

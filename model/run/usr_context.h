@@ -4,6 +4,7 @@
 #include <array>
 #include <string>
 
+#include "des/particle_store.h"
 #include "model/input/deck.h"
 #include "model/run/run_log.h"
 #include "usr/tribofix_usr.h"
@@ -22,6 +23,11 @@ struct tfx_context {
   std::string run_name;
   std::string run_dir;
   std::string case_dir;
+
+  // DEM state (null / 0 without particles).
+  tribofix::des::ParticleStore* particles = nullptr;
+  double dtsolid = 0.0;
+  double des_time = 0.0;
 
   bool failed = false;  // a hook called tfx_fail
   std::string failure;

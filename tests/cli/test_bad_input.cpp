@@ -67,7 +67,11 @@ TEST_P(BadInput, ReportsFileLineKeywordAndExitsNonZero) {
   ASSERT_FALSE(c.expect.empty()) << c.file << " has no '! expect:' line";
   std::vector<std::string> args = {"-f", c.file.filename().string()};
   args.insert(args.end(), c.args.begin(), c.args.end());
-  const auto r = tribofix::testing::run_tribofix(c.file.parent_path(), args);
+  // A copy in a folder of its own: a case that wrongly ran must not leave outputs in the source
+  // tree (nor make the next case fail for them).
+  const tribofix::testing::TempDir dir("bad_" + c.file.stem().string());
+  fs::copy_file(c.file, dir.path() / c.file.filename());
+  const auto r = tribofix::testing::run_tribofix(dir.path(), args);
   EXPECT_NE(r.exit_code, 0) << c.file;
   EXPECT_NE(r.exit_code, -1) << c.file << " crashed";
   for (const Expectation& e : c.expect) {
@@ -78,9 +82,9 @@ TEST_P(BadInput, ReportsFileLineKeywordAndExitsNonZero) {
     EXPECT_NE(r.err.find(wanted), std::string::npos) << c.file << ": expected '" << wanted << "' in\n" << r.err;
   }
   EXPECT_NE(r.err.find("nothing was run"), std::string::npos) << r.err;
-  // No work was done: no log of a run appeared next to the input.
-  for (const auto& entry : fs::directory_iterator(c.file.parent_path()))
-    EXPECT_NE(entry.path().extension(), ".LOG") << entry.path();
+  // No work was done: nothing but the input is in the folder.
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(entry.path().filename(), c.file.filename()) << "the run wrote " << entry.path();
 }
 
 INSTANTIATE_TEST_SUITE_P(Suite, BadInput, ::testing::ValuesIn(load_cases()),

@@ -38,7 +38,7 @@ const tfx_keyword_spec kTable[] = {
     {.name = "BC_DEFAULT_WALLS", .type = TFX_KW_LOGICAL, .shape = "", .unit = "",
      .default_value = ".TRUE.", .range = "", .allowed = "", .category = kBc,
      .doc = "Faces of the MFIX box without another BC are no-slip walls",
-     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "BC_TYPE", .type = TFX_KW_STRING, .shape = "1:500", .unit = "",
      .default_value = nullptr, .range = "",
      .allowed = "DUMMY|MASS_INFLOW|MI|MASS_OUTFLOW|MO|P_INFLOW|PI|P_OUTFLOW|PO|OUTFLOW|OF|"

@@ -24,7 +24,7 @@ const tfx_keyword_spec kTable[] = {
      .default_value = nullptr, .range = "[0,)", .allowed = "", .category = kGas,
      .doc = "Constant gas density; undefined = ideal gas law with MW_AVG; 0 = no gas (pure "
             "granular DEM)",
-     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "MU_G_MODEL", .type = TFX_KW_STRING, .shape = "", .unit = "",
      .default_value = "'SUTHERLAND'", .range = "",
      .allowed = "CONSTANT|SUTHERLAND|HERSCHEL-BULKLEY|LENNARD_JONES|CANTERA_POLY|USR",

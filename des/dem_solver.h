@@ -1,0 +1,114 @@
+// The DEM substep loop (issue 3 item 5; mfix.md §5.6 order): per fluid step DT, n = ceil(DT /
+// DTSOLID) substeps (the last one shortened to land on t + DT), each: neighbours (if displaced)
+// -> contact forces (+ contact events) -> gravity -> usr1_des (modules add forces) -> integrate
+// -> escapes and NaN checks -> usr2_des. usr0_des before, usr3_des after the substeps.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "des/contact/collision_time.h"
+#include "des/contact/contact_parameters.h"
+#include "des/domain.h"
+#include "des/integrator.h"
+#include "des/neighbor_list.h"
+#include "des/particle_store.h"
+#include "usr/tribofix_usr.h"
+
+namespace tribofix::des {
+
+enum class DesCallPoint { Usr0, Usr1, Usr2, Usr3 };
+
+// What the DEM asks of its caller: the usrN_des hooks of the selected modules and the contact
+// events. Calls return false when a hook failed; the DEM then stops.
+class DesHooks {
+ public:
+  virtual ~DesHooks() = default;
+  virtual bool call(DesCallPoint point, double des_time, double dtsolid) = 0;
+  virtual bool wants_contact_events() const = 0;
+  virtual bool contact_events(std::span<const tfx_contact_event> events) = 0;
+};
+
+struct DemSettings {
+  Integrator integrator = Integrator::Euler;
+  double dtsolid = 0.0;               // s
+  double collision_time = 0.0;        // s, for messages
+  double skin = 0.0;                  // m, neighbour skin
+  long neighbor_interval = 0;         // NEIGHBOR_SEARCH_N as a maximum interval; 0 = displacement only
+  double overlap_warn = 0.10;         // fraction of the smaller radius: warning
+  double overlap_abort = 0.50;        // fraction of the smaller radius: the run stops
+};
+
+struct DemStats {
+  std::size_t contacts = 0;           // particle-particle + wall contacts in the last substep
+  double max_overlap_ratio = 0.0;     // largest overlap / smaller radius in the last fluid step
+  long escapes = 0;                   // particles that left the box since the start of the run
+  long substeps = 0;                  // substeps since the start of this invocation
+};
+
+class DemSolver {
+ public:
+  DemSolver(ParticleStore particles, Domain domain, contact::ContactTable table, DemSettings settings);
+
+  ParticleStore& particles() { return particles_; }
+  const ParticleStore& particles() const { return particles_; }
+  NeighborList& neighbors() { return neighbors_; }
+  const Domain& domain() const { return domain_; }
+  const DemSettings& settings() const { return settings_; }
+  const DemStats& stats() const { return stats_; }
+  DemStats& stats() { return stats_; }
+  double kinetic_energy() const;  // translational + rotational, J
+
+  // Adds the columns the loop needs (wall springs, integrator state) and builds the neighbour
+  // list; for velocity Verlet on a new run, evaluates the initial forces (a restored run has
+  // them in its restart). Call once before advance(), after the particles are loaded or restored.
+  void prepare(bool restored);
+  // A full neighbour rebuild (with re-sort) at a point both a continuous and a restarted run
+  // pass through, so that a restart continues bit-identically. Called before restart writes.
+  void rebuild_neighbors();
+
+  // Advances from t to t + dt. False when the run must stop; failure() says why.
+  bool advance(double t, double dt, const std::array<double, 3>& gravity, DesHooks& hooks);
+  const std::string& failure() const { return failure_; }
+  // Warnings raised in the last advance (overlap, escapes), for the log.
+  std::vector<std::string> take_warnings();
+
+  // Neighbour pair payload handles: tangential spring (3), contact state (2: in contact, max overlap).
+  std::size_t spring_payload() const { return spring_payload_; }
+  std::size_t state_payload() const { return state_payload_; }
+
+ private:
+  void compute_forces(double dt, bool deliver_events);
+  void pair_forces(double dt, bool events);
+  void wall_forces(double dt, bool events);
+  bool check_particles(double time);
+
+  ParticleStore particles_;
+  Domain domain_;
+  contact::ContactTable table_;
+  DemSettings settings_;
+  NeighborList neighbors_;
+  DemStats stats_;
+  std::size_t spring_payload_ = 0;
+  std::size_t state_payload_ = 0;
+  std::array<std::size_t, 3> wall_spring_col_{};    // first of 3 columns per axis
+  std::array<std::size_t, 3> wall_state_col_{};     // max overlap per axis (0 = no contact)
+  bool first_ab2_step_ = true;
+  bool prepared_ = false;
+  std::vector<tfx_contact_event> events_;
+  std::vector<std::uint8_t> escape_flags_;
+  std::vector<std::string> warnings_;
+  std::string failure_;
+  double max_ratio_step_ = 0.0;
+  std::int64_t max_ratio_ids_[2] = {0, 0};
+};
+
+// Column names of the wall contact history (for output filters and tests).
+std::string wall_spring_column(int axis, int component);
+std::string wall_state_column(int axis);
+
+}  // namespace tribofix::des

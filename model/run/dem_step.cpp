@@ -1,0 +1,224 @@
+#include "model/run/dem_step.h"
+
+#include <cstdio>
+
+#include "des/dem_setup.h"
+#include "des/io/monitor_csv.h"
+#include "des/io/particle_restart.h"
+#include "des/io/snapshot_writer.h"
+#include "des/io/vtp_writer.h"
+#include "des/particle_source.h"
+#include "model/run/usr_context.h"
+
+namespace tribofix::run {
+namespace {
+
+// The neighbour list's pair payloads (tangential springs, contact states) in the restart. The
+// list is rebuilt just before every restart write (DemSolver::rebuild_neighbors) and again from
+// the restored particles at a restart, so the slots of both builds are the same pairs in the
+// same order; the payloads are copied slot for slot after checking the pair count.
+class ContactHistorySection final : public RestartSection {
+ public:
+  const char* name() const override { return "contact_history"; }
+  void attach(des::DemSolver* solver) { solver_ = solver; }
+  void write(hid_t group) const override {
+    const des::NeighborList& list = solver_->neighbors();
+    const std::size_t pairs = list.pair_count();
+    des::io::write_restart_value(group, "pairs", static_cast<std::int64_t>(pairs));
+    write_payload(group, "spring", solver_->spring_payload(), pairs);
+    write_payload(group, "state", solver_->state_payload(), pairs);
+  }
+  void read(hid_t group) override {
+    pairs_ = static_cast<std::size_t>(des::io::read_restart_integer(group, "pairs"));
+    spring_ = des::io::read_restart_doubles(group, "spring", 3);
+    state_ = des::io::read_restart_doubles(group, "state", 2);
+    loaded_ = true;
+  }
+  // After the restored run built its list: copy the payloads in. False when the lists differ.
+  bool apply(des::DemSolver& solver) const {
+    if (!loaded_) return true;
+    des::NeighborList& list = solver.neighbors();
+    if (list.pair_count() != pairs_ || spring_.size() != 3 * pairs_ || state_.size() != 2 * pairs_) return false;
+    std::copy(spring_.begin(), spring_.end(), list.payload(solver.spring_payload()));
+    std::copy(state_.begin(), state_.end(), list.payload(solver.state_payload()));
+    return true;
+  }
+
+ private:
+  void write_payload(hid_t group, const char* name, std::size_t handle, std::size_t pairs) const {
+    des::NeighborList& list = solver_->neighbors();
+    const std::size_t width = list.payload_width(handle);
+    des::io::write_restart_array(group, name, std::span<const double>(list.payload(handle), pairs * width), width);
+  }
+  des::DemSolver* solver_ = nullptr;
+  std::size_t pairs_ = 0;
+  std::vector<double> spring_, state_;
+  bool loaded_ = false;
+};
+
+class DemStep final : public StepStage {
+ public:
+  DemStep(const input::Deck& deck, std::filesystem::path input_file, std::filesystem::path run_dir)
+      : deck_(deck),
+        input_file_(std::move(input_file)),
+        run_dir_(std::move(run_dir)),
+        read_section_(restored_) {
+    read_section_.add_part(history_);
+  }
+
+  const char* name() const override { return "DEM"; }
+
+  std::vector<RestartSection*> restart_sections() override {
+    if (write_section_) return {write_section_.get()};
+    return {&read_section_};
+  }
+  void prepare_restart() override {
+    if (solver_) solver_->rebuild_neighbors();
+  }
+
+  void initialize(tfx_context* ctx, StageServices& services, bool restarted) override {
+    services_ = &services;
+    des::ParticleStore particles;
+    if (restarted) {
+      particles = std::move(restored_);
+    } else {
+      input::Diagnostics diagnostics;
+      particles = des::load_particles(deck_, std::filesystem::absolute(input_file_).parent_path(),
+                                      input_file_.string(), diagnostics);
+      std::string messages;
+      for (const input::Diagnostic& d : diagnostics.all()) {
+        if (d.severity == input::Severity::Warning) services.log(1, d.format());
+        else messages += (messages.empty() ? "" : "\n") + d.format();
+      }
+      if (diagnostics.has_errors()) {
+        tfx_fail(ctx, ("the initial particles could not be made:\n" + messages).c_str());
+        return;
+      }
+    }
+    solver_ = des::make_dem_solver(deck_, input_file_.string(), std::move(particles));
+    solver_->prepare(restarted);
+    if (restarted && !history_.apply(*solver_)) {
+      tfx_fail(ctx, "the contact history in the restart file does not match the restored particles' neighbour "
+                    "list (the restart was written by another TriboFIX version or settings); it cannot continue "
+                    "bit-identically");
+      return;
+    }
+    history_.attach(solver_.get());
+    write_section_ = std::make_unique<des::io::ParticleRestartSection>(solver_->particles());
+    write_section_->add_part(history_);
+
+    const des::DemSettings& settings = solver_->settings();
+    ctx->particles = &solver_->particles();
+    ctx->dtsolid = settings.dtsolid;
+    ctx->des_time = ctx->time;
+    char line[300];
+    if (ctx->dt <= 0.0) {
+      // Pure granular without DT: the run loop steps in chunks of DTSOLID (MFIX would run the
+      // whole simulation as one step, calling usr1 once).
+      ctx->dt = static_cast<double>(deck_.integer("DES_GRANULAR_CHUNK")) * settings.dtsolid;
+      std::snprintf(line, sizeof line, "pure granular run without DT: DT = DES_GRANULAR_CHUNK x DTSOLID = %.4E s",
+                    ctx->dt);
+      services.log(2, line);
+    }
+    std::snprintf(line, sizeof line,
+                  "DEM: %zu particles, DTSOLID = %.4E s (collision time %.4E s), neighbour skin %.3E m, %s",
+                  solver_->particles().size(), settings.dtsolid, settings.collision_time, settings.skin,
+                  deck_.string("DES_INTG_METHOD").c_str());
+    services.log(2, line);
+
+    const std::optional<double> interval = des::io::snapshot_interval(deck_);
+    snapshots_ = std::make_unique<des::io::SnapshotWriter>(run_dir_, ctx->run_name, interval.value_or(0.0));
+    vtp_ = std::make_unique<des::io::VtpOutput>(des::io::vtp_series_from_deck(deck_, ctx->run_name), run_dir_);
+    monitor_ = std::make_unique<des::io::MonitorCsv>(des::io::MonitorCsv::path_for(run_dir_, ctx->run_name));
+    monitor_->add_dem_columns();
+    try {
+      snapshots_->start(ctx->time, ctx->dt, restarted);
+      vtp_->start(ctx->time, ctx->dt, restarted);
+      monitor_->start(restarted, ctx->time);
+      // The outputs at the start of a new run; a continued run has them from before its restart.
+      if (!restarted) write_outputs(ctx->time, ctx->dt, ctx->nstep);
+    } catch (const std::exception& e) {
+      tfx_fail(ctx, e.what());
+    }
+  }
+
+  void advance(tfx_context* ctx) override {
+    Hooks hooks(*ctx, *services_);
+    if (!solver_->advance(ctx->time, ctx->dt, ctx->gravity, hooks)) {
+      if (!ctx->failed) tfx_fail(ctx, solver_->failure().c_str());
+    }
+    for (const std::string& warning : solver_->take_warnings()) services_->log(1, warning);
+    ctx->particles = &solver_->particles();
+  }
+
+  void end_step(tfx_context* ctx) override {
+    try {
+      write_outputs(ctx->time, ctx->dt, ctx->nstep);
+    } catch (const std::exception& e) {
+      tfx_fail(ctx, e.what());
+    }
+  }
+
+ private:
+  // Snapshots and VTK files when their intervals say so; a monitor row every step.
+  void write_outputs(double time, double dt, long nstep) {
+    const des::ParticleStore& particles = solver_->particles();
+    snapshots_->maybe_write(particles, time, dt, nstep);
+    vtp_->maybe_write(particles, time, dt);
+    const des::DemStats& stats = solver_->stats();
+    monitor_->set("particles", static_cast<double>(particles.size()));
+    monitor_->set("kinetic_energy", solver_->kinetic_energy());
+    monitor_->set("max_overlap_over_diameter", 0.5 * stats.max_overlap_ratio);
+    monitor_->set("contacts", static_cast<double>(stats.contacts));
+    monitor_->set("escapes", static_cast<double>(stats.escapes));
+    monitor_->write_row(time);
+  }
+
+  // The modules' usrN_des hooks and contact events, with ctx updated for them.
+  class Hooks final : public des::DesHooks {
+   public:
+    Hooks(tfx_context& ctx, StageServices& services) : ctx_(ctx), services_(services) {}
+    bool call(des::DesCallPoint point, double des_time, double dtsolid) override {
+      ctx_.des_time = des_time;
+      ctx_.dtsolid = dtsolid;
+      switch (point) {
+        case des::DesCallPoint::Usr0: return services_.call_hooks(&usr::Module::usr0_des);
+        case des::DesCallPoint::Usr1: return services_.call_hooks(&usr::Module::usr1_des);
+        case des::DesCallPoint::Usr2: return services_.call_hooks(&usr::Module::usr2_des);
+        case des::DesCallPoint::Usr3: return services_.call_hooks(&usr::Module::usr3_des);
+      }
+      return true;
+    }
+    bool wants_contact_events() const override { return services_.wants_contact_events(); }
+    bool contact_events(std::span<const tfx_contact_event> events) override {
+      return services_.deliver_contact_events(events.data(), events.size());
+    }
+
+   private:
+    tfx_context& ctx_;
+    StageServices& services_;
+  };
+
+  const input::Deck& deck_;
+  std::filesystem::path input_file_;
+  std::filesystem::path run_dir_;
+  des::ParticleStore restored_;
+  ContactHistorySection history_;
+  des::io::ParticleRestartSection read_section_;
+  std::unique_ptr<des::io::ParticleRestartSection> write_section_;
+  std::unique_ptr<des::DemSolver> solver_;
+  std::unique_ptr<des::io::SnapshotWriter> snapshots_;
+  std::unique_ptr<des::io::VtpOutput> vtp_;
+  std::unique_ptr<des::io::MonitorCsv> monitor_;
+  StageServices* services_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<StepStage> make_dem_step(const input::Deck& deck, const std::filesystem::path& input_file,
+                                         const std::filesystem::path& run_dir) {
+  if (!des::dem_requested(deck)) return nullptr;
+  return std::make_unique<DemStep>(deck, input_file, run_dir);
+}
+
+}  // namespace tribofix::run
