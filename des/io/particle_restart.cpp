@@ -26,7 +26,7 @@ std::string group_path(hid_t group) {
 
 void check_dataset_name(std::string_view name, std::string_view what) {
   if (name.empty() || name.find('/') != std::string_view::npos || name == "." || name == "..")
-    throw run::RestartError(std::string(what) + " name '" + std::string(name) +
+    throw tribofix::io::RestartError(std::string(what) + " name '" + std::string(name) +
                             "' cannot name an HDF5 dataset (empty, '.', '..' or containing '/')");
 }
 
@@ -34,7 +34,7 @@ template <class T>
 void write_array(hid_t group, std::string_view name, std::span<const T> values, std::size_t width) {
   check_dataset_name(name, "restart array");
   if (width == 0 || values.size() % width != 0)
-    throw run::RestartError("restart array '" + std::string(name) + "': " + std::to_string(values.size()) +
+    throw tribofix::io::RestartError("restart array '" + std::string(name) + "': " + std::to_string(values.size()) +
                             " values do not split into rows of " + std::to_string(width));
   try {
     if (width == 1) {
@@ -45,7 +45,7 @@ void write_array(hid_t group, std::string_view name, std::span<const T> values, 
       h5::write_dataset(group, std::string(name), h5::native_type<T>(), values.data(), dims);
     }
   } catch (const h5::Error& e) {
-    throw run::RestartError("restart group " + group_path(group) + ": " + e.what());
+    throw tribofix::io::RestartError("restart group " + group_path(group) + ": " + e.what());
   }
 }
 
@@ -55,25 +55,25 @@ void check_type(const h5::DatasetShape& shape, const std::string& what, const st
                            ? shape.type_class == H5T_FLOAT && shape.type_size == sizeof(T)
                            : shape.type_class == H5T_INTEGER && shape.type_size == sizeof(T) &&
                                  shape.is_signed == std::is_signed_v<T>;
-  if (!matches) throw run::RestartError(what + " is stored as " + shape.type_text() + ", expected " + expected);
+  if (!matches) throw tribofix::io::RestartError(what + " is stored as " + shape.type_text() + ", expected " + expected);
 }
 
 template <class T>
 std::vector<T> read_array(hid_t group, std::string_view name, std::size_t width, const char* expected) {
   const std::string what = where_text(group) + ": restart array " + group_path(group) + "/" + std::string(name);
-  if (!h5::has_link(group, std::string(name))) throw run::RestartError(what + " is missing");
+  if (!h5::has_link(group, std::string(name))) throw tribofix::io::RestartError(what + " is missing");
   try {
     const h5::DatasetShape shape = h5::dataset_shape(group, std::string(name));
     check_type<T>(shape, what, expected);
     const std::size_t stored_width = shape.dims.size() == 2 ? static_cast<std::size_t>(shape.dims[1]) : 1;
     if (shape.dims.empty() || shape.dims.size() > 2 || stored_width != width)
-      throw run::RestartError(what + " has rows of " + std::to_string(stored_width) + " values, expected " +
+      throw tribofix::io::RestartError(what + " has rows of " + std::to_string(stored_width) + " values, expected " +
                               std::to_string(width));
     std::vector<T> values(shape.elements());
     h5::read_dataset(group, std::string(name), h5::native_type<T>(), values.data());
     return values;
   } catch (const h5::Error& e) {
-    throw run::RestartError(what + ": " + e.what());
+    throw tribofix::io::RestartError(what + ": " + e.what());
   }
 }
 
@@ -91,23 +91,23 @@ void check_columns(hid_t columns, const ColumnCheck& check, std::size_t count, c
   const std::set<std::string> expected_set(check.expected.begin(), check.expected.end());
   for (const std::string& name : check.expected) {
     if (!stored_set.count(name))
-      throw run::RestartError(file + ": restart group /" + section + " has no " + check.kind + " column '" +
+      throw tribofix::io::RestartError(file + ": restart group /" + section + " has no " + check.kind + " column '" +
                               name + "', which this run has (added by a module or by DES_USR_VAR_SIZE): the "
                               "restart was written by a run with other particle columns; use the same "
                               "modules and DES_USR_VAR_SIZE as that run, or start a NEW run");
   }
   for (const std::string& name : stored) {
     if (!expected_set.count(name))
-      throw run::RestartError(file + ": restart group /" + section + " has the " + check.kind + " column '" +
+      throw tribofix::io::RestartError(file + ": restart group /" + section + " has the " + check.kind + " column '" +
                               name + "', which this run does not have: select the module (or "
                               "DES_USR_VAR_SIZE) that adds it, as in the run that wrote the restart, or "
                               "start a NEW run");
     const h5::DatasetShape shape = h5::dataset_shape(columns, name);
     const std::string what = file + ": restart column /" + section + "/" + name;
     if (shape.type_text() != check.dtype)
-      throw run::RestartError(what + " is stored as " + shape.type_text() + ", this run expects " + check.dtype);
+      throw tribofix::io::RestartError(what + " is stored as " + shape.type_text() + ", this run expects " + check.dtype);
     if (shape.dims.size() != 1 || shape.dims[0] != count)
-      throw run::RestartError(what + " holds " + std::to_string(shape.elements()) + " values, but the restart "
+      throw tribofix::io::RestartError(what + " holds " + std::to_string(shape.elements()) + " values, but the restart "
                               "says " + std::to_string(count) + " particles (a damaged file)");
   }
 }
@@ -119,13 +119,13 @@ ParticleRestartSection::ParticleRestartSection(ParticleStore& store, std::string
   check_dataset_name(name_, "restart group");
 }
 
-void ParticleRestartSection::add_part(run::RestartSection& part) {
+void ParticleRestartSection::add_part(tribofix::io::RestartSection& part) {
   const std::string part_name = part.name();
   check_dataset_name(part_name, "restart part");
   if (part_name == kRealGroup || part_name == kIntGroup)
-    throw run::RestartError("restart part name '" + part_name + "' is reserved for the particle columns");
-  for (const run::RestartSection* existing : parts_)
-    if (part_name == existing->name()) throw run::RestartError("restart part '" + part_name + "' added twice");
+    throw tribofix::io::RestartError("restart part name '" + part_name + "' is reserved for the particle columns");
+  for (const tribofix::io::RestartSection* existing : parts_)
+    if (part_name == existing->name()) throw tribofix::io::RestartError("restart part '" + part_name + "' added twice");
   parts_.push_back(&part);
 }
 
@@ -159,14 +159,14 @@ void ParticleRestartSection::write(hid_t group) const {
       }
     }
   } catch (const h5::Error& e) {
-    throw run::RestartError("restart group /" + name_ + ": " + e.what());
+    throw tribofix::io::RestartError("restart group /" + name_ + ": " + e.what());
   }
-  for (const run::RestartSection* part : parts_) {
+  for (const tribofix::io::RestartSection* part : parts_) {
     h5::Handle sub;
     try {
       sub = h5::create_group(group, part->name());
     } catch (const h5::Error& e) {
-      throw run::RestartError("restart group /" + name_ + ": " + e.what());
+      throw tribofix::io::RestartError("restart group /" + name_ + ": " + e.what());
     }
     part->write(sub.get());
   }
@@ -177,18 +177,18 @@ void ParticleRestartSection::read(hid_t group) {
   std::size_t count = 0;
   try {
     if (!h5::has_attribute(group, "format_version"))
-      throw run::RestartError(file + ": restart group /" + name_ + " has no format_version (not written by "
+      throw tribofix::io::RestartError(file + ": restart group /" + name_ + " has no format_version (not written by "
                               "this TriboFIX)");
     const std::int64_t version = h5::read_int64_attribute(group, "format_version");
     if (version != kParticleRestartVersion)
-      throw run::RestartError(file + ": restart group /" + name_ + " has format " + std::to_string(version) +
+      throw tribofix::io::RestartError(file + ": restart group /" + name_ + " has format " + std::to_string(version) +
                               ", this tribofix reads " + std::to_string(kParticleRestartVersion));
     const std::int64_t stored_count = h5::read_int64_attribute(group, "count");
-    if (stored_count < 0) throw run::RestartError(file + ": restart group /" + name_ + ": negative count");
+    if (stored_count < 0) throw tribofix::io::RestartError(file + ": restart group /" + name_ + ": negative count");
     count = static_cast<std::size_t>(stored_count);
     for (const char* sub : {kRealGroup, kIntGroup})
       if (!h5::has_link(group, sub))
-        throw run::RestartError(file + ": restart group /" + name_ + " has no '" + sub + "' columns group");
+        throw tribofix::io::RestartError(file + ": restart group /" + name_ + " has no '" + sub + "' columns group");
 
     h5::Handle real_group = h5::open_group(group, kRealGroup);
     h5::Handle int_group = h5::open_group(group, kIntGroup);
@@ -203,9 +203,9 @@ void ParticleRestartSection::read(hid_t group) {
     for (std::size_t c = 0; c < store_.int_column_count(); ++c) ints.expected.push_back(store_.int_column_name(c));
     check_columns(real_group.get(), reals, count, file, name_ + "/" + kRealGroup);
     check_columns(int_group.get(), ints, count, file, name_ + "/" + kIntGroup);
-    for (const run::RestartSection* part : parts_)
+    for (const tribofix::io::RestartSection* part : parts_)
       if (!h5::has_link(group, part->name()))
-        throw run::RestartError(file + ": restart group /" + name_ + " has no part '" + part->name() +
+        throw tribofix::io::RestartError(file + ": restart group /" + name_ + " has no part '" + part->name() +
                                 "' (written by a run without it)");
 
     // Everything matches: now fill the store.
@@ -217,14 +217,14 @@ void ParticleRestartSection::read(hid_t group) {
                        store_.integer(static_cast<Int>(c)));
     store_.set_next_id(h5::read_int64_attribute(group, "next_id"));
   } catch (const h5::Error& e) {
-    throw run::RestartError(file + ": restart group /" + name_ + ": " + e.what());
+    throw tribofix::io::RestartError(file + ": restart group /" + name_ + ": " + e.what());
   }
-  for (run::RestartSection* part : parts_) {
+  for (tribofix::io::RestartSection* part : parts_) {
     h5::Handle sub;
     try {
       sub = h5::open_group(group, part->name());
     } catch (const h5::Error& e) {
-      throw run::RestartError(file + ": restart group /" + name_ + ": " + e.what());
+      throw tribofix::io::RestartError(file + ": restart group /" + name_ + ": " + e.what());
     }
     part->read(sub.get());
   }
@@ -261,7 +261,7 @@ void write_restart_value(hid_t group, std::string_view name, double value) {
   try {
     h5::write_attribute(group, std::string(name).c_str(), value);
   } catch (const h5::Error& e) {
-    throw run::RestartError("restart group " + group_path(group) + ": " + e.what());
+    throw tribofix::io::RestartError("restart group " + group_path(group) + ": " + e.what());
   }
 }
 
@@ -269,7 +269,7 @@ void write_restart_value(hid_t group, std::string_view name, std::int64_t value)
   try {
     h5::write_attribute(group, std::string(name).c_str(), value);
   } catch (const h5::Error& e) {
-    throw run::RestartError("restart group " + group_path(group) + ": " + e.what());
+    throw tribofix::io::RestartError("restart group " + group_path(group) + ": " + e.what());
   }
 }
 
@@ -278,17 +278,17 @@ template <class T, class Read>
 T read_value(hid_t group, std::string_view name, Read read, bool want_float) {
   const std::string text(name);
   const std::string what = where_text(group) + ": restart value " + group_path(group) + "/" + text;
-  if (!h5::has_attribute(group, text.c_str())) throw run::RestartError(what + " is missing");
+  if (!h5::has_attribute(group, text.c_str())) throw tribofix::io::RestartError(what + " is missing");
   h5::Handle attribute(H5Aopen(group, text.c_str(), H5P_DEFAULT), H5Aclose);
   h5::Handle type(H5Aget_type(attribute.get()), H5Tclose);
   const H5T_class_t type_class = H5Tget_class(type.get());
   if (type_class != (want_float ? H5T_FLOAT : H5T_INTEGER))
-    throw run::RestartError(what + " is stored as " + (type_class == H5T_FLOAT ? "a real" : "a non-real") +
+    throw tribofix::io::RestartError(what + " is stored as " + (type_class == H5T_FLOAT ? "a real" : "a non-real") +
                             ", expected " + (want_float ? "a real" : "an integer"));
   try {
     return read(group, text.c_str());
   } catch (const h5::Error& e) {
-    throw run::RestartError(what + ": " + e.what());
+    throw tribofix::io::RestartError(what + ": " + e.what());
   }
 }
 }  // namespace

@@ -1,6 +1,6 @@
 // The particles in the run's restart file RUN_NAME_RES.h5 (issue 3 item 6).
 //
-// Group /particles (a run::RestartSection):
+// Group /particles (a tribofix::io::RestartSection):
 //   attributes  format_version (1), count, next_id
 //   real/<name> one float64 dataset per real column (fixed and runtime), attribute dtype, index
 //   int/<name>  one int64 dataset per integer column
@@ -22,34 +22,34 @@
 #include <vector>
 
 #include "des/particle_store.h"
-#include "model/run/restart_file.h"
+#include "model/io/restart_section.h"
 
 namespace tribofix::des::io {
 
 inline constexpr int kParticleRestartVersion = 1;
 
-class ParticleRestartSection final : public run::RestartSection {
+class ParticleRestartSection final : public tribofix::io::RestartSection {
  public:
   // store must outlive the section. The group is "particles" unless another name is given.
   explicit ParticleRestartSection(ParticleStore& store, std::string group_name = "particles");
 
   const char* name() const override { return name_.c_str(); }
-  // Throws run::RestartError on any HDF5 failure.
+  // Throws tribofix::io::RestartError on any HDF5 failure.
   void write(hid_t group) const override;
-  // Throws run::RestartError naming the file and the column when the columns differ.
+  // Throws tribofix::io::RestartError naming the file and the column when the columns differ.
   void read(hid_t group) override;
 
   // Saves and restores part in the subgroup part.name() of this group (written after the columns,
   // read after them, so a part may rely on the restored store). part must outlive the section.
-  void add_part(run::RestartSection& part);
+  void add_part(tribofix::io::RestartSection& part);
 
  private:
   ParticleStore& store_;
   std::string name_;
-  std::vector<run::RestartSection*> parts_;
+  std::vector<tribofix::io::RestartSection*> parts_;
 };
 
-// ---- named arrays in a restart group (throw run::RestartError naming the dataset) ----
+// ---- named arrays in a restart group (throw tribofix::io::RestartError naming the dataset) ----
 // width > 1 stores a (size / width, width) dataset, e.g. a 3-wide tangential spring per pair.
 void write_restart_array(hid_t group, std::string_view name, std::span<const double> values,
                          std::size_t width = 1);

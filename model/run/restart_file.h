@@ -1,6 +1,7 @@
-// The run's restart file RUN_NAME_RES.h5 (HDF5). Group /run holds the run state; later layers
-// add their own groups through RestartSection. Written to a temporary name, synced and renamed,
-// so a crash never leaves a half-written restart (the previous one stays intact).
+// The run's restart file RUN_NAME_RES.h5 (HDF5). Group /run holds the run state; the layers add
+// their own groups through io::RestartSection (model/io/restart_section.h). Written to a
+// temporary name, synced and renamed, so a crash never leaves a half-written restart (the
+// previous one stays intact).
 #pragma once
 
 #include <filesystem>
@@ -10,6 +11,8 @@
 
 #include <hdf5.h>
 
+#include "model/io/restart_section.h"
+
 namespace tribofix::run {
 
 struct RunState {
@@ -18,19 +21,8 @@ struct RunState {
   long nstep = 0;
 };
 
-class RestartError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// A part of the solver that saves and restores its own state in an HDF5 group of its name.
-class RestartSection {
- public:
-  virtual ~RestartSection() = default;
-  virtual const char* name() const = 0;
-  virtual void write(hid_t group) const = 0;
-  virtual void read(hid_t group) = 0;
-};
+using io::RestartError;
+using io::RestartSection;
 
 inline constexpr int kRestartFormatVersion = 1;
 

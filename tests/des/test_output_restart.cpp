@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "des/io/particle_restart.h"
+#include "model/run/restart_file.h"
 #include "output_test_support.h"
 
 using namespace tribofix;
