@@ -2,9 +2,12 @@
 // surfaces (1..500) and point sources (1..5000) (mfix.md §4.7; MFIX init_namelist.f "Boundary
 // conditions", "Internal surfaces", "Point source mass inlets", "Keyframe data").
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
+
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
 
 constexpr const char* kBc = "boundary conditions";
 constexpr const char* kRamp = "boundary ramps";
@@ -12,24 +15,6 @@ constexpr const char* kKey = "keyframes";
 constexpr const char* kIs = "internal surfaces";
 constexpr const char* kPs = "point sources";
 
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
-constexpr const char* kIsothermal =
-    "isothermal: the energy equation is not solved and temperatures have no effect";
-constexpr const char* kNoSpecies =
-    "no species: gas and particles are single-component, species equations are not solved";
-constexpr const char* kLaminar =
-    "laminar gas: no turbulence model is applied (only TURBULENCE_MODEL = 'NONE' is meaningful)";
-constexpr const char* kNoScalars = "no user-defined scalar transport equations are solved";
-constexpr const char* kTfmOnly =
-    "two-fluid (TFM) model only: TriboFIX has no continuum solids phase, solids are DEM particles";
-constexpr const char* kNoStl =
-    "no STL geometry: walls are the box faces and the wall cells of the grid";
-constexpr const char* kPicOnly =
-    "MP-PIC only: SOLIDS_MODEL = 'PIC' is not supported, so this parameter has no effect";
-constexpr const char* kSqpOnly =
-    "superquadric DEM only: SOLIDS_MODEL = 'SQP' is not supported, so this parameter has no effect";
-constexpr const char* kGspOnly =
-    "glued-sphere DEM only: SOLIDS_MODEL = 'GSP' is not supported, so this parameter has no effect";
 constexpr const char* kTfmWall =
     "two-fluid (TFM) wall condition: DEM particle-wall contacts use the contact model instead";
 

@@ -2,9 +2,12 @@
 // interpolation, rigid motion, particle files and output (mfix.md §4.5, §4.9, §5; MFIX
 // des/des_init_namelist.f, include/desnamelist.inc).
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
+
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
 
 constexpr const char* kDem = "dem";
 constexpr const char* kContact = "dem contacts";
@@ -15,13 +18,6 @@ constexpr const char* kPartIn = "particle input";
 constexpr const char* kHeat = "dem heat transfer";
 constexpr const char* kPic = "pic";
 
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
-constexpr const char* kIsothermal =
-    "isothermal: the energy equation is not solved and temperatures have no effect";
-constexpr const char* kNoStl =
-    "no STL geometry: walls are the box faces and the wall cells of the grid";
-constexpr const char* kPicOnly =
-    "MP-PIC only: SOLIDS_MODEL = 'PIC' is not supported, so this parameter has no effect";
 constexpr const char* kMfixUnsupported =
     "not supported by MFIX either (kept for input compatibility only)";
 constexpr const char* kBuffers = "TriboFIX sizes its particle exchange buffers automatically";

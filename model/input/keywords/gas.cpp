@@ -1,17 +1,15 @@
 // Gas phase: density, viscosity, molecular weight and the thermal / species properties TriboFIX
 // accepts without effect (mfix.md §4.3; MFIX init_namelist.f "Gas phase").
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
 
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
+
 constexpr const char* kGas = "gas";
 
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
-constexpr const char* kIsothermal =
-    "isothermal: the energy equation is not solved and temperatures have no effect";
-constexpr const char* kNoSpecies =
-    "no species: gas and particles are single-component, species equations are not solved";
 constexpr const char* kHerschelBulkley =
     "only used by MU_G_MODEL = 'HERSCHEL-BULKLEY' (non-Newtonian gas), which is not supported";
 constexpr const char* kLennardJones =

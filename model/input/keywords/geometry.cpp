@@ -2,19 +2,19 @@
 // cut-cell keywords TriboFIX accepts only to say they have no effect (mfix.md §4.2; MFIX
 // init_namelist.f "Geometry and discretization", cartesian_grid_init_namelist.f).
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
 
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
+
 constexpr const char* kGeo = "geometry";
 constexpr const char* kCut = "cut-cell geometry";
 
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
 constexpr const char* kCutCell =
     "no cut cells: TriboFIX grids the MFIX box (walls are box faces and wall cells); only .FALSE. "
     "is meaningful";
-constexpr const char* kCutCellParam =
-    "cut-cell geometry parameter: no cut cells in TriboFIX, so it has no effect";
 constexpr const char* kCyl2d =
     "only used by the 2.5D cylindrical model (CYLINDRICAL_2D), which is not supported";
 

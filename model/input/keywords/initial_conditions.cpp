@@ -1,29 +1,16 @@
 // Initial conditions: IC regions (ic = 1..500), gas and solids state, DEM seeding and size
 // distributions (mfix.md §4.6; MFIX init_namelist.f "Initial conditions section").
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
 
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
+
 constexpr const char* kIc = "initial conditions";
 constexpr const char* kSeed = "dem seeding";
 
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
-constexpr const char* kIsothermal =
-    "isothermal: the energy equation is not solved and temperatures have no effect";
-constexpr const char* kNoSpecies =
-    "no species: gas and particles are single-component, species equations are not solved";
-constexpr const char* kLaminar =
-    "laminar gas: no turbulence model is applied (only TURBULENCE_MODEL = 'NONE' is meaningful)";
-constexpr const char* kNoScalars = "no user-defined scalar transport equations are solved";
-constexpr const char* kTfmOnly =
-    "two-fluid (TFM) model only: TriboFIX has no continuum solids phase, solids are DEM particles";
-constexpr const char* kPicOnly =
-    "MP-PIC only: SOLIDS_MODEL = 'PIC' is not supported, so this parameter has no effect";
-constexpr const char* kSqpOnly =
-    "superquadric DEM only: SOLIDS_MODEL = 'SQP' is not supported, so this parameter has no effect";
-constexpr const char* kGspOnly =
-    "glued-sphere DEM only: SOLIDS_MODEL = 'GSP' is not supported, so this parameter has no effect";
 constexpr const char* kRadiation = "isothermal: no radiation model";
 
 const tfx_keyword_spec kTable[] = {

@@ -2,21 +2,16 @@
 // discretization; equation index 1 P_g, 2 EP_s, 3 U, 4 V, 5 W, 6 T, 7 X, 8 Theta, 9 scalar,
 // 10 DES diffusion (mfix.md §4.8; MFIX init_namelist.f "Numerical parameters").
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
 
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
+
 constexpr const char* kNum = "numerics";
 constexpr const char* kLeq = "linear solvers";
 
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
-constexpr const char* kIsothermal =
-    "isothermal: the energy equation is not solved and temperatures have no effect";
-constexpr const char* kNoSpecies =
-    "no species: gas and particles are single-component, species equations are not solved";
-constexpr const char* kNoScalars = "no user-defined scalar transport equations are solved";
-constexpr const char* kTfmOnly =
-    "two-fluid (TFM) model only: TriboFIX has no continuum solids phase, solids are DEM particles";
 constexpr const char* kMfixLinearSolver =
     "detail of MFIX's own linear solvers; TriboFIX's solvers do not use it";
 

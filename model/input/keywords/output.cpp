@@ -2,9 +2,12 @@
 // exists as in MFIX's VTK arrays), monitors (1..100) (mfix.md §4.9; MFIX init_namelist.f "Output
 // control", cartesian_grid_init_namelist.f VTK keywords, include/output_control.inc, monitors.inc).
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
+
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
 
 constexpr const char* kOut = "output";
 constexpr const char* kVtk = "vtk output";
@@ -12,28 +15,6 @@ constexpr const char* kVtkCell = "vtk cell fields";
 constexpr const char* kVtkPart = "vtk particle fields";
 constexpr const char* kMon = "monitors";
 
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
-constexpr const char* kIsothermal =
-    "isothermal: the energy equation is not solved and temperatures have no effect";
-constexpr const char* kNoSpecies =
-    "no species: gas and particles are single-component, species equations are not solved";
-constexpr const char* kNoChemistry = "no chemistry: reactions are not computed";
-constexpr const char* kLaminar =
-    "laminar gas: no turbulence model is applied (only TURBULENCE_MODEL = 'NONE' is meaningful)";
-constexpr const char* kNoScalars = "no user-defined scalar transport equations are solved";
-constexpr const char* kTfmOnly =
-    "two-fluid (TFM) model only: TriboFIX has no continuum solids phase, solids are DEM particles";
-constexpr const char* kCutCellParam =
-    "cut-cell geometry parameter: no cut cells in TriboFIX, so it has no effect";
-constexpr const char* kNoStl =
-    "no STL geometry: walls are the box faces and the wall cells of the grid";
-constexpr const char* kCgpOnly =
-    "coarse-grained DEM only: SOLIDS_MODEL = 'CGP' is not supported, so this parameter has no "
-    "effect";
-constexpr const char* kSqpOnly =
-    "superquadric DEM only: SOLIDS_MODEL = 'SQP' is not supported, so this parameter has no effect";
-constexpr const char* kGspOnly =
-    "glued-sphere DEM only: SOLIDS_MODEL = 'GSP' is not supported, so this parameter has no effect";
 constexpr const char* kOwnLog =
     "TriboFIX writes its own log and progress lines (NLOG, FULL_LOG, PROGRESS_INTERVAL)";
 constexpr const char* kMfixDebug = "MFIX internal debug output; no effect here";

@@ -1,9 +1,12 @@
 // Physical model: units, gravity, drag, equation switches, reactions and property hooks
 // (mfix.md §4.1, §4.4; MFIX init_namelist.f "Run control" and "Physical parameters").
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
+
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
 
 constexpr const char* kPhys = "physics";
 constexpr const char* kDrag = "drag";
@@ -11,18 +14,7 @@ constexpr const char* kEq = "equations";
 constexpr const char* kChem = "chemistry";
 constexpr const char* kUsr = "user hooks";
 
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
-constexpr const char* kIsothermal =
-    "isothermal: the energy equation is not solved and temperatures have no effect";
-constexpr const char* kNoSpecies =
-    "no species: gas and particles are single-component, species equations are not solved";
-constexpr const char* kNoChemistry = "no chemistry: reactions are not computed";
-constexpr const char* kLaminar =
-    "laminar gas: no turbulence model is applied (only TURBULENCE_MODEL = 'NONE' is meaningful)";
-constexpr const char* kNoScalars = "no user-defined scalar transport equations are solved";
 constexpr const char* kNoPbe = "no population balance (DQMOM) model";
-constexpr const char* kTfmOnly =
-    "two-fluid (TFM) model only: TriboFIX has no continuum solids phase, solids are DEM particles";
 constexpr const char* kMfixUnavailable = "documented as currently unavailable in MFIX as well";
 
 const tfx_keyword_spec kTable[] = {

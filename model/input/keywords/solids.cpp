@@ -2,30 +2,18 @@
 // DEM keywords TriboFIX accepts without effect (mfix.md §4.4; MFIX init_namelist.f "Solids phase",
 // "Two-fluid model"; des_init_namelist.f "Coarse-grain DEM", "SuperDEM", "GluedSphereDEM").
 #include "model/input/core_keywords.h"
+#include "model/input/keywords/notes.h"
 
 namespace tribofix::input {
 namespace {
+
+using namespace notes;  // NOLINT: the shared reasons read as plain names in the rows
 
 constexpr const char* kSol = "solids";
 constexpr const char* kTfm = "two-fluid model";
 constexpr const char* kCgp = "coarse-grained dem";
 constexpr const char* kSqp = "superquadric dem";
 constexpr const char* kGsp = "glued-sphere dem";
-
-// Why an accepted MFIX keyword has no effect here (shown with the warning).
-constexpr const char* kIsothermal =
-    "isothermal: the energy equation is not solved and temperatures have no effect";
-constexpr const char* kNoSpecies =
-    "no species: gas and particles are single-component, species equations are not solved";
-constexpr const char* kTfmOnly =
-    "two-fluid (TFM) model only: TriboFIX has no continuum solids phase, solids are DEM particles";
-constexpr const char* kCgpOnly =
-    "coarse-grained DEM only: SOLIDS_MODEL = 'CGP' is not supported, so this parameter has no "
-    "effect";
-constexpr const char* kSqpOnly =
-    "superquadric DEM only: SOLIDS_MODEL = 'SQP' is not supported, so this parameter has no effect";
-constexpr const char* kGspOnly =
-    "glued-sphere DEM only: SOLIDS_MODEL = 'GSP' is not supported, so this parameter has no effect";
 
 const tfx_keyword_spec kTable[] = {
     // ---- solids ----
