@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 #include "des/contact/collision_time.h"
+#include "des/particle_seeding.h"
 #include "model/input/validation.h"
 
 namespace tribofix::des {
@@ -69,6 +72,38 @@ std::unique_ptr<DemSolver> make_dem_solver(const input::Deck& deck, const std::s
   for (std::size_t i = 0; i < particles.size(); ++i) r_max = std::max(r_max, r[i]);
   settings.skin = std::max(settings.skin, deck.real("DES_NEIGHBOR_SKIN") * 2.0 * r_max);
   return std::make_unique<DemSolver>(std::move(particles), std::move(domain), std::move(table), settings);
+}
+
+std::vector<std::string> check_initial_overlaps(const ParticleStore& particles, double fraction,
+                                                std::size_t max_reports, std::size_t* count) {
+  struct Found {
+    double ratio;
+    double overlap;
+    std::int64_t id_a, id_b;
+  };
+  const double* r = particles.real(Real::Radius);
+  const std::int64_t* id = particles.integer(Int::Id);
+  std::vector<Found> found;
+  for (const Overlap& o : find_overlaps(particles, 0, std::numeric_limits<std::size_t>::max())) {
+    const double overlap = r[o.a] + r[o.b] - o.distance;
+    const double ratio = overlap / std::min(r[o.a], r[o.b]);
+    if (ratio > fraction) found.push_back({ratio, overlap, std::min(id[o.a], id[o.b]), std::max(id[o.a], id[o.b])});
+  }
+  // Worst first; equal overlaps by ids, so the report does not depend on the search order.
+  std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
+    if (a.ratio != b.ratio) return a.ratio > b.ratio;
+    return a.id_a != b.id_a ? a.id_a < b.id_a : a.id_b < b.id_b;
+  });
+  if (count) *count = found.size();
+  std::vector<std::string> messages;
+  for (std::size_t k = 0; k < found.size() && k < max_reports; ++k) {
+    char buffer[200];
+    std::snprintf(buffer, sizeof buffer, "particles %lld and %lld overlap by %.2f%% of the smaller radius (%.4E m)",
+                  static_cast<long long>(found[k].id_a), static_cast<long long>(found[k].id_b),
+                  100.0 * found[k].ratio, found[k].overlap);
+    messages.emplace_back(buffer);
+  }
+  return messages;
 }
 
 }  // namespace tribofix::des

@@ -94,6 +94,7 @@ class DemStep final : public StepStage {
         tfx_fail(ctx, ("the initial particles could not be made:\n" + messages).c_str());
         return;
       }
+      if (!refuse_initial_overlaps(ctx, services, particles)) return;
     }
     solver_ = des::make_dem_solver(deck_, input_file_.string(), std::move(particles));
     solver_->prepare(restarted);
@@ -140,6 +141,39 @@ class DemStep final : public StepStage {
     } catch (const std::exception& e) {
       tfx_fail(ctx, e.what());
     }
+  }
+
+  // Particles of a new run (read from a file) that overlap: more than kInitialOverlapLimit of
+  // the smaller radius stops the run before work (such a contact starts with a force far above
+  // the case's own, which throws the pair apart), smaller overlaps are a warning.
+  static constexpr double kInitialOverlapLimit = 0.05;
+  static bool refuse_initial_overlaps(tfx_context* ctx, StageServices& services, const des::ParticleStore& particles) {
+    constexpr std::size_t shown = 5;
+    std::size_t count = 0;
+    const std::vector<std::string> large =
+        des::check_initial_overlaps(particles, kInitialOverlapLimit, shown, &count);
+    const auto listing = [](const std::vector<std::string>& pairs, std::size_t total) {
+      std::string text;
+      for (const std::string& pair : pairs) text += "\n  " + pair;
+      if (total > pairs.size()) text += "\n  ... and " + std::to_string(total - pairs.size()) + " more";
+      return text;
+    };
+    if (count > 0) {
+      const std::string message =
+          "the initial particles overlap: " + std::to_string(count) + " pair(s) by more than " +
+          std::to_string(static_cast<int>(100.0 * kInitialOverlapLimit)) +
+          "% of the smaller radius (worst first):" + listing(large, count) +
+          "\nfix the particle file (particle_input.csv / particle_input.dat: move the particles apart or make "
+          "them smaller) or seed the IC regions with GENER_PART_CONFIG = .T.";
+      tfx_fail(ctx, message.c_str());
+      return false;
+    }
+    const std::vector<std::string> small = des::check_initial_overlaps(particles, 0.0, 1, &count);
+    if (count > 0)
+      services.log(1, "the initial particles overlap: " + std::to_string(count) + " pair(s) by less than " +
+                          std::to_string(static_cast<int>(100.0 * kInitialOverlapLimit)) +
+                          "% of the smaller radius (these contacts start with a force); the largest: " + small[0]);
+    return true;
   }
 
   void advance(tfx_context* ctx) override {
