@@ -1,5 +1,6 @@
 #include "des/particle_store.h"
 
+#include <algorithm>
 #include <numbers>
 #include <stdexcept>
 
@@ -14,11 +15,12 @@ const char* column_name(Real column) {
 
 ParticleStore::ParticleStore() {
   for (std::size_t c = 0; c < static_cast<std::size_t>(Real::Count); ++c) {
-    reals_.emplace_back();
+    reals_.emplace_back(c);
     real_names_.emplace_back(column_name(static_cast<Real>(c)));
     initial_values_.push_back(0.0);
   }
-  ints_.resize(static_cast<std::size_t>(Int::Count));
+  for (std::size_t c = 0; c < static_cast<std::size_t>(Int::Count); ++c)
+    ints_.emplace_back(static_cast<std::size_t>(Real::Count) + c);  // staggered after the reals
   int_names_ = {"id", "phase"};
 }
 
@@ -52,7 +54,8 @@ std::size_t ParticleStore::add(double x, double y, double z, double radius, doub
 
 std::size_t ParticleStore::add_column(std::string_view name, double initial_value) {
   if (auto existing = find_column(name)) return *existing;
-  reals_.emplace_back(size_, initial_value);
+  reals_.emplace_back(reals_.size() + ints_.size());
+  reals_.back().resize(size_, initial_value);
   real_names_.emplace_back(name);
   initial_values_.push_back(initial_value);
   return reals_.size() - 1;
@@ -70,11 +73,11 @@ void ParticleStore::permute(std::span<const std::uint32_t> order) {
   scratch_int_.resize(size_);
   for (auto& c : reals_) {
     for (std::size_t k = 0; k < size_; ++k) scratch_real_[k] = c[order[k]];
-    c.swap(scratch_real_);
+    std::copy(scratch_real_.begin(), scratch_real_.end(), c.data());
   }
   for (auto& c : ints_) {
     for (std::size_t k = 0; k < size_; ++k) scratch_int_[k] = c[order[k]];
-    c.swap(scratch_int_);
+    std::copy(scratch_int_.begin(), scratch_int_.end(), c.data());
   }
 }
 
@@ -90,8 +93,8 @@ std::size_t ParticleStore::remove_flagged(std::span<const std::uint8_t> flags) {
     ++kept;
   }
   const std::size_t removed = size_ - kept;
-  for (auto& c : reals_) c.resize(kept);
-  for (auto& c : ints_) c.resize(kept);
+  for (auto& c : reals_) c.resize(kept, 0.0);
+  for (auto& c : ints_) c.resize(kept, 0);
   size_ = kept;
   return removed;
 }

@@ -37,6 +37,26 @@ enum class Int : std::size_t {
   Count
 };
 
+// One column: its values start `pad` elements into their allocation. Large vectors come from
+// mmap and start at the same offset in a page, so element i of every column would fall into the
+// same L1 set and a loop reading ~18 columns thrashes a 12-way cache (bench/dem_throughput
+// README); staggering column c by c cache lines keeps them in different sets.
+template <class T>
+class Column {
+ public:
+  explicit Column(std::size_t index = 0) : pad_((index % 64) * (64 / sizeof(T))) { storage_.resize(pad_); }
+  T* data() { return storage_.data() + pad_; }
+  const T* data() const { return storage_.data() + pad_; }
+  T& operator[](std::size_t i) { return storage_[pad_ + i]; }
+  const T& operator[](std::size_t i) const { return storage_[pad_ + i]; }
+  void resize(std::size_t n, T value) { storage_.resize(pad_ + n, value); }
+  void reserve(std::size_t n) { storage_.reserve(pad_ + n); }
+
+ private:
+  std::size_t pad_;
+  std::vector<T> storage_;
+};
+
 class ParticleStore {
  public:
   ParticleStore();
@@ -77,8 +97,8 @@ class ParticleStore {
  private:
   std::size_t size_ = 0;
   std::int64_t next_id_ = 1;
-  std::vector<std::vector<double>> reals_;
-  std::vector<std::vector<std::int64_t>> ints_;
+  std::vector<Column<double>> reals_;
+  std::vector<Column<std::int64_t>> ints_;
   std::vector<std::string> real_names_;
   std::vector<std::string> int_names_;
   std::vector<double> initial_values_;
