@@ -95,6 +95,7 @@ if(TRIBOFIX_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(bench)
 
 message(STATUS "TriboFIX ${PROJECT_VERSION}: ${CMAKE_BUILD_TYPE}, Fortran hooks ${TRIBOFIX_HAVE_FORTRAN}, "
                "HDF5 ${HDF5_VERSION} (parallel), SUNDIALS ${SUNDIALS_VERSION}, METIS ${METIS_VERSION}")
