@@ -57,13 +57,12 @@ void BenchDem::rebuild_touched() {
   for (std::size_t b0 = 0; b0 + 1 < offsets.size(); b0 += kBlock)
     widest = std::max<std::size_t>(widest, offsets[std::min(offsets.size() - 1, b0 + kBlock)] - offsets[b0]);
   hits_.resize(std::max<std::size_t>(widest, 1));
-  flags_.resize(std::max<std::size_t>(widest, 1));
 }
 
 std::size_t BenchDem::bytes() const {
   return wall_index_.capacity() * sizeof(std::uint32_t) + wall_id_.capacity() + wall_spring_.capacity() * sizeof(double) +
          wall_key_id_.capacity() * sizeof(std::int64_t) + wall_carry_.capacity() * sizeof(wall_carry_[0]) +
-         touched_.capacity() + slot_row_.capacity() * sizeof(std::uint32_t) + hits_.capacity() * sizeof(std::uint32_t) + flags_.capacity();
+         touched_.capacity() + slot_row_.capacity() * sizeof(std::uint32_t) + hits_.capacity() * sizeof(std::uint32_t);
 }
 
 double BenchDem::kinetic_energy() const {
@@ -187,21 +186,6 @@ void integrate_range(const Columns& c, std::size_t begin, std::size_t end, doubl
   integrate_kernel(end - begin, c.x + b, c.y + b, c.z + b, c.vx + b, c.vy + b, c.vz + b, c.wx + b, c.wy + b, c.wz + b,
                    c.fx + b, c.fy + b, c.fz + b, c.tx + b, c.ty + b, c.tz + b, c.inv_m + b, c.inv_inertia + b, dt, gx,
                    gy, gz);
-}
-
-// flags[k] = 1 when the pair (row[k], partner[k]) overlaps.
-void touching_detect(const Columns& c, const std::uint32_t* __restrict row, const std::uint32_t* __restrict partner,
-                     std::size_t slots, std::uint8_t* __restrict flags) {
-  const double* __restrict x = c.x;
-  const double* __restrict y = c.y;
-  const double* __restrict z = c.z;
-  const double* __restrict r = c.r;
-  for (std::size_t k = 0; k < slots; ++k) {
-    const std::uint32_t i = row[k], j = partner[k];
-    const double dx = x[j] - x[i], dy = y[j] - y[i], dz = z[j] - z[i];
-    const double reach = r[i] + r[j];
-    flags[k] = dx * dx + dy * dy + dz * dz < reach * reach;
-  }
 }
 
 }  // namespace
@@ -341,7 +325,6 @@ void BenchDem::sweep_blocked() {
   double* spring = list_.payload(spring_);
   std::uint8_t* touched = touched_.data();
   std::uint32_t* hits = hits_.data();
-  std::uint8_t* flags = flags_.data();
   const std::size_t n = store_.size();
   const std::size_t n_wall = wall_index_.size();
   std::size_t next_wall = 0;
@@ -350,16 +333,17 @@ void BenchDem::sweep_blocked() {
   for (std::size_t b0 = 0; b0 < n; b0 += kBlock) {
     const std::size_t b1 = std::min(n, b0 + kBlock);
     const std::uint32_t s0 = offsets[b0], s1 = offsets[b1];
-    // Touching or not, for every slot of the block: no branch, no store but the flag, so that
-    // the loop vectorises (with gathers where the target has them).
-    const std::size_t slots = s1 - s0;
-    touching_detect(c, row + s0, partners + s0, slots, flags);
     std::size_t found = 0;
-    for (std::size_t k = 0; k < slots; ++k) {
-      const std::uint32_t s = s0 + static_cast<std::uint32_t>(k);
-      hits[found] = s;
-      found += flags[k];
-      if (!flags[k] && touched[s]) {  // rare: the contact ended
+    // Test and collect in one scalar pass. (A separate flag loop that vectorises with AVX-512
+    // gathers under -march=native was slower on this machine: 27 against 35 M particle-steps/s.)
+    for (std::uint32_t s = s0; s < s1; ++s) {
+      const std::size_t i = row[s], j = partners[s];
+      const double dx = c.x[j] - c.x[i], dy = c.y[j] - c.y[i], dz = c.z[j] - c.z[i];
+      const double reach = c.r[i] + c.r[j];
+      const bool touching = dx * dx + dy * dy + dz * dz < reach * reach;
+      hits[found] = s;  // branch-free collection: the slot is kept when `found` moves on
+      found += touching;
+      if (!touching && touched[s]) {  // rare: the contact ended
         double* sp = spring + 3 * static_cast<std::size_t>(s);
         sp[0] = sp[1] = sp[2] = 0.0;
         touched[s] = 0;

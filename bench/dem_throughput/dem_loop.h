@@ -78,7 +78,7 @@ class BenchDem {
   void pair_contact(const Columns& c, std::size_t i, std::size_t j, double* spring, const des::contact::ContactGeometry& g);
   void wall_contacts(const Columns& c, std::size_t begin, std::size_t end, std::size_t& contacts, double& max_overlap);
 
-  static constexpr std::size_t kBlock = 128;
+  static constexpr std::size_t kBlock = 256;
   LoopShape loop_ = LoopShape::Blocked;
   des::ParticleStore& store_;
   des::SearchBox box_;
@@ -94,7 +94,6 @@ class BenchDem {
   std::vector<std::uint8_t> touched_;
   std::vector<std::uint32_t> slot_row_;  // the row (particle i) of each slot, for the blocked sweep
   std::vector<std::uint32_t> hits_;      // touching slots of the current block
-  std::vector<std::uint8_t> flags_;      // touching or not, per slot of the current block
   StepTimes times_;
   StepCounts counts_;
   // Wall candidates in increasing particle index: particle, wall (0..4), spring (3 doubles).

@@ -2,6 +2,10 @@
 // packings (README.md next to this file: what is measured, how to run it, how to read it).
 // A benchmark, not a test: it reports, it asserts nothing about speed.
 #include <algorithm>
+#include <array>
+#include <type_traits>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -54,6 +58,7 @@ struct Options {
   std::string output_dir = TRIBOFIX_BENCH_RESULTS_DIR;
   std::string tag = "dem_throughput";
   bool write = true;
+  bool fork_runs = true;  // each repeat in a fresh child process (same allocation history)
 };
 
 double thread_cpu_seconds() {
@@ -76,9 +81,10 @@ struct Run {
   bool finite = true;
   // Where the fixed real columns start within their 4 KiB page, and how many distinct L1 sets
   // (address bits 6-11) the same element of all of them maps to: 1 means every column aliases.
-  std::vector<unsigned> column_offsets;
+  std::array<unsigned, static_cast<std::size_t>(des::Real::Count)> column_offsets{};
   unsigned distinct_l1_sets = 0;
 };
+static_assert(std::is_trivially_copyable_v<Run>, "a Run travels from the child process as bytes");
 
 struct CaseResult {
   std::string name;
@@ -121,13 +127,16 @@ CaseRequest parse_case(const std::string& text) {
 void usage() {
   std::cout <<
       "usage: dem_throughput [--cases BED:N,...] [--steps N] [--warmup N] [--repeats N] [--repeats-large N]\n"
-      "                      [--sort-interval N] [--loop blocked|rowwise|separate] [--output-dir DIR] [--tag NAME] [--no-write] [--quick]\n"
+      "                      [--sort-interval N] [--loop blocked|rowwise|separate] [--output-dir DIR] [--tag NAME] [--no-write] [--no-fork] [--quick]\n"
       "  BED is dense, dense-shuffled (random storage order, never re-sorted), loose or contact;\n"
       "  BED+solver times des::DemSolver::advance on that bed instead of the bench's own loop.\n"
       "  N the approximate particle count. Default: dense:1e4,dense:1.4e5,dense:1e6,loose:1.4e5,\n"
       "  contact:1.4e5,dense-shuffled:1.4e5,dense+solver:1.4e5; 200 warm-up + 1000 timed steps;\n"
       "  5 repeats (2 above 200k).\n"
-      "  Writes DIR/NAME.json and DIR/NAME.md (DIR defaults to bench/results of the source tree).\n";
+      "  Writes DIR/NAME.json and DIR/NAME.md (DIR defaults to bench/results of the source tree).\n"
+      "  Each repeat runs in a fresh child process, so that no case inherits the heap of another\n"
+      "  (the placement of large buffers, and so cache-set conflicts, depends on it); --no-fork\n"
+      "  runs them all in this process.\n";
 }
 
 Options parse(int argc, char** argv) {
@@ -155,6 +164,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--output-dir") o.output_dir = value();
     else if (a == "--tag") o.tag = value();
     else if (a == "--no-write") o.write = false;
+    else if (a == "--no-fork") o.fork_runs = false;
     else if (a == "--quick") {
       o.steps = 100;
       o.warmup = 20;
@@ -177,7 +187,7 @@ void record_column_layout(const des::ParticleStore& store, Run& run) {
   std::vector<bool> seen(64, false);
   for (std::size_t c = 0; c < static_cast<std::size_t>(des::Real::Count); ++c) {
     const auto address = reinterpret_cast<std::uintptr_t>(store.real(static_cast<des::Real>(c)));
-    run.column_offsets.push_back(static_cast<unsigned>(address % 4096));
+    run.column_offsets[c] = static_cast<unsigned>(address % 4096);
     if (!seen[(address >> 6) & 63]) ++run.distinct_l1_sets;
     seen[(address >> 6) & 63] = true;
   }
@@ -284,6 +294,57 @@ Run run_solver(const tb::PackingSpec& spec, const Options& o) {
 #else
 Run run_solver(const tb::PackingSpec&, const Options&) { throw std::runtime_error("built without des::DemSolver"); }
 #endif
+
+// Runs `measure` in a child process and brings its Run (and build time) back through a pipe.
+template <class Measure>
+Run isolated(bool fork_runs, double* build_ms, Measure&& measure) {
+  if (!fork_runs) return measure(build_ms);
+  struct Message {
+    Run run;
+    double build_ms;
+    bool ok;
+    char error[240];
+  };
+  int fd[2];
+  if (pipe(fd) != 0) throw std::runtime_error("pipe failed");
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    close(fd[0]);
+    Message m{};
+    try {
+      m.run = measure(build_ms ? &m.build_ms : nullptr);
+      m.ok = true;
+    } catch (const std::exception& e) {
+      std::snprintf(m.error, sizeof m.error, "%s", e.what());
+    }
+    const char* p = reinterpret_cast<const char*>(&m);
+    for (std::size_t left = sizeof m; left > 0;) {
+      const ssize_t k = ::write(fd[1], p, left);
+      if (k <= 0) _exit(1);
+      p += k;
+      left -= static_cast<std::size_t>(k);
+    }
+    _exit(0);
+  }
+  close(fd[1]);
+  Message m{};
+  char* p = reinterpret_cast<char*>(&m);
+  std::size_t got = 0;
+  while (got < sizeof m) {
+    const ssize_t k = ::read(fd[0], p + got, sizeof m - got);
+    if (k <= 0) break;
+    got += static_cast<std::size_t>(k);
+  }
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != sizeof m) throw std::runtime_error("the measuring child process died");
+  if (!m.ok) throw std::runtime_error(m.error);
+  if (build_ms) *build_ms = m.build_ms;
+  return m.run;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -498,7 +559,15 @@ int main(int argc, char** argv) {
     c.name = case_name(req, c.spec.particles());
     const int repeats = c.spec.particles() <= 200000 ? o.repeats : o.repeats_large;
     for (int r = 0; r < repeats; ++r) {
-      c.runs.push_back(req.solver ? run_solver(c.spec, o) : run_once(c.spec, o, r + 1 == repeats ? &c.build_ms : nullptr));
+      double* build = r + 1 == repeats ? &c.build_ms : nullptr;
+      try {
+        c.runs.push_back(isolated(o.fork_runs, build, [&](double* b) {
+          return req.solver ? run_solver(c.spec, o) : run_once(c.spec, o, b);
+        }));
+      } catch (const std::exception& e) {
+        std::cerr << "dem_throughput: " << c.name << ": " << e.what() << "\n";
+        return 1;
+      }
       const Run& run = c.runs.back();
       std::printf("%-22s N=%8zu  %6.2f M p-steps/s wall, %6.2f M cpu  (%.3f s; sweep %.3f, check %.3f, rebuild %.3f s in %ld; "
                   "state %016llx)%s\n",
