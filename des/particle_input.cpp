@@ -39,13 +39,6 @@ std::optional<fs::path> find_particle_file(const fs::path& case_dir) {
 
 namespace {
 
-// A number as a user would read it in a message.
-std::string show(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.6G", value);
-  return buffer;
-}
-
 std::string lower(std::string_view text) {
   std::string out(text);
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -245,7 +238,7 @@ bool value_of(std::string_view token, std::string_view column, int line, Problem
 // whole number in 1..MMAX.
 bool phase_of(double value, int line, const ParticleFileSetup& setup, Problems& problems, long& phase) {
   if (std::abs(value - std::round(value)) > 1e-9 * std::max(1.0, std::abs(value))) {
-    problems.error(line, "phase_id " + show(value) + " is not a whole number");
+    problems.error(line, "phase_id " + input::message_number(value) + " is not a whole number");
     return false;
   }
   phase = std::lround(value);
@@ -261,20 +254,20 @@ bool phase_of(double value, int line, const ParticleFileSetup& setup, Problems& 
 bool check_row(const Row& row, bool radius_given, const ParticleFileSetup& setup, Problems& problems) {
   bool ok = true;
   if (!(row.radius > 0.0)) {
-    problems.error(row.line, radius_given ? "radius " + show(row.radius) + " must be positive"
-                                          : "diameter " + show(2.0 * row.radius) + " must be positive");
+    problems.error(row.line, radius_given ? "radius " + input::message_number(row.radius) + " must be positive"
+                                          : "diameter " + input::message_number(2.0 * row.radius) + " must be positive");
     ok = false;
   }
   if (!(row.density > 0.0)) {
-    problems.error(row.line, "density " + show(row.density) + " must be positive");
+    problems.error(row.line, "density " + input::message_number(row.density) + " must be positive");
     ok = false;
   }
   if (setup.domain) {
     for (std::size_t a = 0; a < static_cast<std::size_t>(setup.dimension); ++a) {
       if (row.x[a] < setup.domain->lo[a] || row.x[a] > setup.domain->hi[a]) {
-        problems.error(row.line, std::string("particle centre ") + axis_name(a) + " = " + show(row.x[a]) +
-                                     " is outside the domain (" + show(setup.domain->lo[a]) + " to " +
-                                     show(setup.domain->hi[a]) + " m in " + axis_name(a) + ")");
+        problems.error(row.line, std::string("particle centre ") + axis_name(a) + " = " + input::message_number(row.x[a]) +
+                                     " is outside the domain (" + input::message_number(setup.domain->lo[a]) + " to " +
+                                     input::message_number(setup.domain->hi[a]) + " m in " + axis_name(a) + ")");
         ok = false;
         break;
       }
@@ -555,8 +548,8 @@ std::string phase_table(const ParticleFileSetup& setup) {
     const auto dp = phase_value(setup.diameter, m);
     const auto rho = phase_value(setup.density, m);
     table += (m > 1 ? "; " : "") + std::string("phase ") + std::to_string(m) +
-             ": D_P0 = " + (dp ? show(*dp) : std::string("undefined")) +
-             ", RO_S0 = " + (rho ? show(*rho) : std::string("undefined"));
+             ": D_P0 = " + (dp ? input::message_number(*dp) : std::string("undefined")) +
+             ", RO_S0 = " + (rho ? input::message_number(*rho) : std::string("undefined"));
   }
   return table;
 }
@@ -604,8 +597,8 @@ bool read_dat_v1(const TextFile& file, const ParticleFileSetup& setup, Problems&
     if (!check_row(row, true, setup, problems)) continue;
     row.phase = match_phase(row.radius, row.density, setup);
     if (row.phase == 0) {
-      problems.error(line, "diameter " + show(2.0 * row.radius) + " (radius " + show(row.radius) + ") and density " +
-                               show(row.density) +
+      problems.error(line, "diameter " + input::message_number(2.0 * row.radius) + " (radius " + input::message_number(row.radius) + ") and density " +
+                               input::message_number(row.density) +
                                " match no solids phase; a Version 1.0 file has no phase column, so "
                                "each particle must have the D_P0 and RO_S0 of its phase (within 0.01 %)" +
                                (reported_match ? std::string() : ": " + phase_table(setup)));

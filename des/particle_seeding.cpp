@@ -21,12 +21,6 @@ namespace {
 
 constexpr const char* kAxis[] = {"x", "y", "z"};
 
-std::string show(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.6G", value);
-  return buffer;
-}
-
 std::string index_text(int ic, int m) { return "(" + std::to_string(ic) + "," + std::to_string(m) + ")"; }
 
 double particle_volume(double d) { return std::numbers::pi / 6.0 * d * d * d; }
@@ -160,10 +154,10 @@ std::string amount_text(const SeedPhase& p, int ic) {
   switch (p.amount) {
     case SeedPhase::Amount::VolumeFraction:
       if (p.amount_keyword == "IC_EP_G")
-        return "IC_EP_G(" + std::to_string(ic) + ") = " + show(1.0 - p.volume_fraction);
-      if (p.amount_keyword == "IC_ROP_S") return key + " = " + show(p.volume_fraction * p.density);
-      return key + " = " + show(p.volume_fraction);
-    case SeedPhase::Amount::Mass: return key + " = " + show(p.mass) + " kg";
+        return "IC_EP_G(" + std::to_string(ic) + ") = " + input::message_number(1.0 - p.volume_fraction);
+      if (p.amount_keyword == "IC_ROP_S") return key + " = " + input::message_number(p.volume_fraction * p.density);
+      return key + " = " + input::message_number(p.volume_fraction);
+    case SeedPhase::Amount::Mass: return key + " = " + input::message_number(p.mass) + " kg";
     case SeedPhase::Amount::Count: return key + " = " + std::to_string(p.count);
   }
   return key;
@@ -212,7 +206,7 @@ std::vector<std::vector<PhasePlan>> plan_regions(std::span<const SeedRegion> reg
                           "IC " + std::to_string(region.ic) + " asks for " + std::to_string(asked) +
                               " particles of phase " + std::to_string(phase.phase) + " (" +
                               amount_text(phase, region.ic) + "), more than one run can hold (at most " +
-                              show(kMostParticles) + ")");
+                              input::message_number(kMostParticles) + ")");
         failed = true;
         continue;
       }
@@ -225,10 +219,10 @@ std::vector<std::vector<PhasePlan>> plan_regions(std::span<const SeedRegion> reg
         const std::string im = index_text(region.ic, phase.phase);
         const std::string message =
             "IC " + std::to_string(region.ic) + " asks for " + std::to_string(asked) + " particles of phase " +
-            std::to_string(phase.phase) + " (" + amount_text(phase, region.ic) + ", d = " + show(phase.diameter) +
+            std::to_string(phase.phase) + " (" + amount_text(phase, region.ic) + ", d = " + input::message_number(phase.diameter) +
             " m) but the region holds at most " + std::to_string(capacity) + (below.empty() ? "" : " above " + below) +
             " on a " + lattice_name(phase.lattice) + " lattice with spacing IC_DES_SPACING" + im + " = " +
-            show(phase.spacing) + " d (a solids volume fraction of " + show(fits_fraction) +
+            input::message_number(phase.spacing) + " d (a solids volume fraction of " + input::message_number(fits_fraction) +
             "); enlarge the region, lower " + phase.amount_keyword +
             (phase.amount_keyword == "IC_EP_G" ? "(" + std::to_string(region.ic) + ")" : im) + " or the spacing" +
             (phase.lattice == Lattice::Cubic ? ", or use IC_DES_LATTICE" + im + " = 'HEXA'" : "");
@@ -324,8 +318,8 @@ std::size_t seed_regions(std::span<const SeedRegion> regions, ParticleStore& sto
       if (c[a] - r[p] < region.box.lo[a] - tol || c[a] + r[p] > region.box.hi[a] + tol) {
         if (reported++ < 5)
           diagnostics.error({}, "",
-                            "seeding error: a particle of phase " + std::to_string(phase_of[p]) + " at (" + show(x[p]) +
-                                ", " + show(y[p]) + ", " + show(z[p]) + ") crosses the " + kAxis[a] + " faces of IC " +
+                            "seeding error: a particle of phase " + std::to_string(phase_of[p]) + " at (" + input::message_number(x[p]) +
+                                ", " + input::message_number(y[p]) + ", " + input::message_number(z[p]) + ") crosses the " + kAxis[a] + " faces of IC " +
                                 std::to_string(region.ic));
         failed = true;
         break;
@@ -335,10 +329,10 @@ std::size_t seed_regions(std::span<const SeedRegion> regions, ParticleStore& sto
   for (const Overlap& o : find_overlaps(store, first, 5)) {
     const SeedRegion& ra = regions[region_of[o.a - first]];
     const SeedRegion& rb = regions[region_of[o.b - first]];
-    std::string message = "seeded particles overlap: phase " + std::to_string(phase_of[o.a]) + " at (" + show(x[o.a]) +
-                          ", " + show(y[o.a]) + ", " + show(z[o.a]) + ") of IC " + std::to_string(ra.ic) +
-                          " and phase " + std::to_string(phase_of[o.b]) + " at (" + show(x[o.b]) + ", " + show(y[o.b]) +
-                          ", " + show(z[o.b]) + ") of IC " + std::to_string(rb.ic) + " are " + show(o.distance) +
+    std::string message = "seeded particles overlap: phase " + std::to_string(phase_of[o.a]) + " at (" + input::message_number(x[o.a]) +
+                          ", " + input::message_number(y[o.a]) + ", " + input::message_number(z[o.a]) + ") of IC " + std::to_string(ra.ic) +
+                          " and phase " + std::to_string(phase_of[o.b]) + " at (" + input::message_number(x[o.b]) + ", " + input::message_number(y[o.b]) +
+                          ", " + input::message_number(z[o.b]) + ") of IC " + std::to_string(rb.ic) + " are " + input::message_number(o.distance) +
                           " m apart, less than the sum of their radii";
     if (ra.ic != rb.ic)
       message +=
@@ -568,8 +562,8 @@ std::vector<SeedRegion> seed_regions_from_deck(const input::Deck& deck, const st
       }
       if (!(*hi > *lo)) {
         error(hi_name, at,
-              std::string(hi_name) + "(" + std::to_string(ic) + ") = " + show(*hi) + " is not above " + lo_name + "(" +
-                  std::to_string(ic) + ") = " + show(*lo) + ": the region has no volume");
+              std::string(hi_name) + "(" + std::to_string(ic) + ") = " + input::message_number(*hi) + " is not above " + lo_name + "(" +
+                  std::to_string(ic) + ") = " + input::message_number(*lo) + ": the region has no volume");
         ok = false;
         continue;
       }
@@ -582,8 +576,8 @@ std::vector<SeedRegion> seed_regions_from_deck(const input::Deck& deck, const st
         if (below || above)
           error(below ? lo_name : hi_name, at,
                 std::string("IC region ") + std::to_string(ic) + " reaches " + kAxis[a] + " = " +
-                    show(below ? *lo : *hi) + ", outside the domain (" + show(domain.box.lo[a]) + " to " +
-                    show(domain.box.hi[a]) + " m in " + kAxis[a] + "); particles must be seeded inside the box");
+                    input::message_number(below ? *lo : *hi) + ", outside the domain (" + input::message_number(domain.box.lo[a]) + " to " +
+                    input::message_number(domain.box.hi[a]) + " m in " + kAxis[a] + "); particles must be seeded inside the box");
         ok = ok && !below && !above;
       }
     }
@@ -653,7 +647,7 @@ std::vector<SeedRegion> seed_regions_from_deck(const input::Deck& deck, const st
       if (phase.amount == SeedPhase::Amount::VolumeFraction && phase.volume_fraction > 1.0) {
         error(asker, asker_index,
               asker + " of IC " + std::to_string(ic) + " gives a solids volume fraction of " +
-                  show(phase.volume_fraction) + " for phase " + std::to_string(m) + "; expected at most 1");
+                  input::message_number(phase.volume_fraction) + " for phase " + std::to_string(m) + "; expected at most 1");
         ok = false;
         continue;
       }

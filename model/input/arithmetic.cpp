@@ -11,8 +11,8 @@ namespace tribofix::input {
 ArithmeticResult evaluate_arithmetic(std::string_view expression) {
   ArithmeticResult result;
   std::string text;
-  for (char c : expression)
-    if (c != ' ') text += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  for (char c : to_upper(expression))
+    if (c != ' ') text += c;
   if (text.empty()) {
     result.error = "empty arithmetic '@()'";
     return result;

@@ -1,5 +1,6 @@
 #include "model/input/diagnostics.h"
 
+#include <cstdio>
 #include <ostream>
 
 namespace tribofix::input {
@@ -17,6 +18,12 @@ std::string Diagnostic::format() const {
   if (!keyword.empty()) text += keyword + ": ";
   text += message;
   return text;
+}
+
+std::string message_number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%G", value);
+  return buffer;
 }
 
 void Diagnostics::error(SourceLocation where, std::string keyword, std::string message) {

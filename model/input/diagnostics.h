@@ -23,6 +23,9 @@ struct Diagnostic {
   std::string format() const;
 };
 
+// A number in a message as a user would write it: 1E-07, 0.001, 2500 (printf %G).
+std::string message_number(double value);
+
 class Diagnostics {
  public:
   void error(SourceLocation where, std::string keyword, std::string message);

@@ -7,12 +7,6 @@
 
 namespace tribofix::input {
 
-std::string to_upper(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return out;
-}
-
 const char* status_name(tfx_keyword_status status) {
   switch (status) {
     case TFX_KW_IMPLEMENTED: return "implemented";

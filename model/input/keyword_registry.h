@@ -68,7 +68,6 @@ class KeywordRegistry {
   std::map<std::string, Keyword, std::less<>> keywords_;
 };
 
-std::string to_upper(std::string_view text);
 const char* status_name(tfx_keyword_status status);  // "implemented", "ignored", ...
 
 }  // namespace tribofix::input

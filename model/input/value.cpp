@@ -40,17 +40,17 @@ std::string to_mfix_syntax(const Value& value) {
   return quoted + "'";
 }
 
-namespace {
-
-std::string upper(std::string_view s) {
-  std::string out(s);
+std::string to_upper(std::string_view text) {
+  std::string out(text);
   for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return out;
 }
 
+namespace {
+
 // Fortran real literal: optional sign, digits with optional point, optional exponent E/D.
 std::optional<double> parse_real(std::string_view token) {
-  std::string text = upper(token);
+  std::string text = to_upper(token);
   std::size_t i = 0;
   if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
   std::size_t digits = 0;
@@ -85,7 +85,7 @@ std::optional<long> parse_integer(std::string_view token) {
 }
 
 std::optional<bool> parse_logical(std::string_view token) {
-  const std::string text = upper(token);
+  const std::string text = to_upper(token);
   if (text == ".T." || text == ".TRUE." || text == "T" || text == ".T" || text == "TRUE") return true;
   if (text == ".F." || text == ".FALSE." || text == "F" || text == ".F" || text == "FALSE") return false;
   return std::nullopt;

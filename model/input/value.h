@@ -13,7 +13,10 @@ namespace tribofix::input {
 // double for TFX_KW_REAL, long for TFX_KW_INTEGER, bool for TFX_KW_LOGICAL, string for TFX_KW_STRING.
 using Value = std::variant<double, long, bool, std::string>;
 
-const char* type_name(tfx_keyword_type type);  // "real", "integer", "logical", "string"
+const char* type_name(tfx_keyword_type type);
+
+// ASCII upper case (keywords, logicals, enumerated values).
+std::string to_upper(std::string_view text);  // "real", "integer", "logical", "string"
 
 // Renders a value in mfix.dat syntax: 1.0E-03, 25, .TRUE., 'NEW'.
 std::string to_mfix_syntax(const Value& value);

@@ -1,14 +1,15 @@
 #include "model/run/run_log.h"
 
 #include <iostream>
+
+#include "model/input/value.h"
 #include <stdexcept>
 #include <string>
 
 namespace tribofix::run {
 
 bool parse_log_level(std::string_view text, LogLevel& level) {
-  std::string upper;
-  for (char c : text) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const std::string upper = input::to_upper(text);
   if (upper == "ERROR") level = LogLevel::Error;
   else if (upper == "WARNING") level = LogLevel::Warning;
   else if (upper == "STATUS") level = LogLevel::Status;

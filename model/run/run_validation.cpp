@@ -10,13 +10,6 @@ namespace tribofix::run {
 using input::location_of;
 
 namespace {
-// A value as a user would write it (1.0E-07, not 0.000000).
-std::string show(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%G", value);
-  return buffer;
-}
-
 // Of two conflicting keywords, the one to blame: the one the user wrote (the later line if both).
 std::string later_of(const input::Deck& deck, const std::string& a, const std::string& b) {
   const input::SourceLocation wa = deck.where(a);
@@ -64,17 +57,17 @@ void validate_run_control(const input::Deck& deck, const std::string& file, inpu
   if (!deck.defined("TSTOP"))
     error("TSTOP", "required keyword missing: the stop time of the run, e.g. TSTOP = 1.0");
   if (deck.defined("TSTOP") && deck.real("TSTOP") < deck.real("TIME"))
-    error("TSTOP", "TSTOP = " + show(deck.real("TSTOP")) + " is before TIME = " +
-                       show(deck.real("TIME")) + "; expected TSTOP >= TIME");
+    error("TSTOP", "TSTOP = " + input::message_number(deck.real("TSTOP")) + " is before TIME = " +
+                       input::message_number(deck.real("TIME")) + "; expected TSTOP >= TIME");
   if (deck.real("DT_MIN") > deck.real("DT_MAX"))
     error(later_of(deck, "DT_MIN", "DT_MAX"),
-          "conflicting keywords: DT_MIN = " + show(deck.real("DT_MIN")) + " is larger than DT_MAX = " +
-              show(deck.real("DT_MAX")) + "; expected DT_MIN <= DT_MAX");
+          "conflicting keywords: DT_MIN = " + input::message_number(deck.real("DT_MIN")) + " is larger than DT_MAX = " +
+              input::message_number(deck.real("DT_MAX")) + "; expected DT_MIN <= DT_MAX");
   if (deck.defined("DT") && deck.real("DT") < deck.real("DT_MIN"))
-    error("DT", "DT = " + show(deck.real("DT")) + " is below DT_MIN = " + show(deck.real("DT_MIN")) +
+    error("DT", "DT = " + input::message_number(deck.real("DT")) + " is below DT_MIN = " + input::message_number(deck.real("DT_MIN")) +
                     "; expected DT >= DT_MIN (or lower DT_MIN)");
   if (deck.defined("DT") && deck.real("DT") > deck.real("DT_MAX"))
-    error("DT", "DT = " + show(deck.real("DT")) + " is above DT_MAX = " + show(deck.real("DT_MAX")) +
+    error("DT", "DT = " + input::message_number(deck.real("DT")) + " is above DT_MAX = " + input::message_number(deck.real("DT_MAX")) +
                     "; expected DT <= DT_MAX (or raise DT_MAX)");
 
   if (deck.defined("GRAVITY_Y") && !deck.where("GRAVITY").is_default())
@@ -84,13 +77,13 @@ void validate_run_control(const input::Deck& deck, const std::string& file, inpu
     const char* component = deck.defined("GRAVITY_X") ? "GRAVITY_X" : "GRAVITY_Z";
     diagnostics.warning(location_of(deck, component, file), component,
                         std::string(component) + " is given but GRAVITY_Y is not, so GRAVITY_Y = -GRAVITY = " +
-                            show(-deck.real("GRAVITY")) + " m/s^2 applies too (MFIX's rule); set GRAVITY_Y = 0.0 "
+                            input::message_number(-deck.real("GRAVITY")) + " m/s^2 applies too (MFIX's rule); set GRAVITY_Y = 0.0 "
                             "if gravity has no y part");
   }
   if (deck.logical("CHK_BATCHQ_END") && deck.real("TERM_BUFFER") >= deck.real("BATCH_WALLCLOCK"))
     error(later_of(deck, "TERM_BUFFER", "BATCH_WALLCLOCK"),
-          "conflicting keywords: TERM_BUFFER = " + show(deck.real("TERM_BUFFER")) +
-              " s >= BATCH_WALLCLOCK = " + show(deck.real("BATCH_WALLCLOCK")) +
+          "conflicting keywords: TERM_BUFFER = " + input::message_number(deck.real("TERM_BUFFER")) +
+              " s >= BATCH_WALLCLOCK = " + input::message_number(deck.real("BATCH_WALLCLOCK")) +
               " s leaves no time to run; expected TERM_BUFFER < BATCH_WALLCLOCK");
   if (deck.defined("USR_LIBRARY") && !deck.logical("CALL_USR"))
     error("USR_LIBRARY", "conflicting keywords: USR_LIBRARY is given but CALL_USR = .F., so it would never be "
