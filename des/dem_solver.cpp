@@ -130,6 +130,7 @@ tfx_contact_event make_event(int kind, int wall, std::int64_t i_id, std::int64_t
 
 void DemSolver::pair_forces(double dt, bool events) {
   View p(particles_);
+  const contact::PairContact* single_phase = table_.phases() == 1 ? &table_.pair(1, 1) : nullptr;
   const auto offsets = neighbors_.offsets();
   const auto partners = neighbors_.partners();
   double* spring = neighbors_.payload(spring_payload_);
@@ -156,7 +157,8 @@ void DemSolver::pair_forces(double dt, bool events) {
       const Vec3 wi = p.omega(i), wj = p.omega(j);
       const Vec3 vc = contact::contact_velocity(g, p.vel(i), p.vel(j), wi, wj);
       const double m_eff = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
-      const auto& params = table_.pair(static_cast<int>(p.phase[i]), static_cast<int>(p.phase[j]));
+      const auto& params =
+          single_phase ? *single_phase : table_.pair(static_cast<int>(p.phase[i]), static_cast<int>(p.phase[j]));
       const contact::ContactForce cf =
           contact::contact_force(params, g, m_eff, vc, wi, wj, dt, spring + 3 * static_cast<std::size_t>(slot));
       p.add_force(i, cf.force);
@@ -184,28 +186,33 @@ void DemSolver::wall_forces(double dt, bool events) {
   if (domain_.walls.empty()) return;
   View p(particles_);
   const std::size_t n = particles_.size();
-  for (const Wall& wall : domain_.walls) {
-    const std::size_t a = static_cast<std::size_t>(wall.axis);
+  for (std::size_t a = 0; a < 3; ++a) {
+    // The walls of axis a (lower first); a particle can only touch the one on its side of the
+    // box centre, which owns the axis's spring columns.
+    const Wall* lower = nullptr;
+    const Wall* upper = nullptr;
+    for (const Wall& wall : domain_.walls)
+      if (static_cast<std::size_t>(wall.axis) == a) (wall.inward > 0.0 ? lower : upper) = &wall;
+    if (!lower && !upper) continue;
+    const double middle = 0.5 * (domain_.lo[a] + domain_.hi[a]);
     double* sx = particles_.column(wall_spring_col_[a]);
     double* sy = particles_.column(wall_spring_col_[a] + 1);
     double* sz = particles_.column(wall_spring_col_[a] + 2);
     double* st = particles_.column(wall_state_col_[a]);
     const double* coord = a == 0 ? p.x : a == 1 ? p.y : p.z;
-    Vec3 to_wall{};
-    (a == 0 ? to_wall.x : a == 1 ? to_wall.y : to_wall.z) = -wall.inward;
-    // The history of axis a belongs to whichever of its two walls the particle touches; the
-    // other wall of the axis must not reset it, so only the touched side updates it.
-    const bool lower = wall.inward > 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double distance = wall.inward * (coord[i] - wall.position);
-      const bool near_this_side = lower ? coord[i] - wall.position < 0.5 * (domain_.hi[a] - domain_.lo[a])
-                                        : wall.position - coord[i] <= 0.5 * (domain_.hi[a] - domain_.lo[a]);
-      if (!near_this_side) continue;
+      const Wall* wall = coord[i] < middle ? lower : upper;
       ContactGeometry g;
-      if (!contact::wall_geometry(p.r[i], to_wall, distance, g)) {
-        if (st[i] != 0.0) {
-          if (events)
-            events_.push_back(make_event(TFX_CONTACT_END, wall.number, p.id[i], -wall.number, i, 0, 0.0, st[i],
+      Vec3 to_wall{};
+      bool touching = false;
+      if (wall) {
+        (a == 0 ? to_wall.x : a == 1 ? to_wall.y : to_wall.z) = -wall->inward;
+        touching = contact::wall_geometry(p.r[i], to_wall, wall->inward * (coord[i] - wall->position), g);
+      }
+      if (!touching) {
+        if (st[i] != 0.0) {  // the contact ended (or the particle crossed to the other side)
+          if (events && wall)
+            events_.push_back(make_event(TFX_CONTACT_END, wall->number, p.id[i], -wall->number, i, 0, 0.0, st[i],
                                          to_wall, Vec3{}));
           st[i] = 0.0;
           sx[i] = sy[i] = sz[i] = 0.0;
@@ -227,13 +234,13 @@ void DemSolver::wall_forces(double dt, bool events) {
       if (ratio > max_ratio_step_) {
         max_ratio_step_ = ratio;
         max_ratio_ids_[0] = p.id[i];
-        max_ratio_ids_[1] = -wall.number;
+        max_ratio_ids_[1] = -wall->number;
       }
       const bool began = st[i] == 0.0;
       st[i] = std::max(st[i], g.overlap);
       if (events)
-        events_.push_back(make_event(began ? TFX_CONTACT_BEGIN : TFX_CONTACT_ONGOING, wall.number, p.id[i],
-                                     -wall.number, i, 0, g.overlap, st[i], g.n, vc));
+        events_.push_back(make_event(began ? TFX_CONTACT_BEGIN : TFX_CONTACT_ONGOING, wall->number, p.id[i],
+                                     -wall->number, i, 0, g.overlap, st[i], g.n, vc));
     }
   }
 }
@@ -250,7 +257,6 @@ void DemSolver::compute_forces(double dt, bool deliver_events) {
 bool DemSolver::check_particles(double time) {
   View p(particles_);
   const std::size_t n = particles_.size();
-  escape_flags_.assign(n, 0);
   std::size_t escaped = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.z[i]) || !std::isfinite(p.vx[i]) ||
@@ -264,14 +270,14 @@ bool DemSolver::check_particles(double time) {
       failure_ = buffer;
       return false;
     }
-    if (!domain_.contains(p.x[i], p.y[i], p.z[i])) {
-      escape_flags_[i] = 1;
-      if (++escaped <= 3) {
-        char buffer[200];
-        std::snprintf(buffer, sizeof buffer, "particle %lld left the domain at t = %.6E s (x, y, z = %.4E, %.4E, %.4E)",
-                      static_cast<long long>(p.id[i]), time, p.x[i], p.y[i], p.z[i]);
-        warnings_.emplace_back(buffer);
-      }
+    if (domain_.contains(p.x[i], p.y[i], p.z[i])) continue;
+    if (escaped == 0) escape_flags_.assign(n, 0);  // only when something left: escapes are rare
+    escape_flags_[i] = 1;
+    if (++escaped <= 3) {
+      char buffer[200];
+      std::snprintf(buffer, sizeof buffer, "particle %lld left the domain at t = %.6E s (x, y, z = %.4E, %.4E, %.4E)",
+                    static_cast<long long>(p.id[i]), time, p.x[i], p.y[i], p.z[i]);
+      warnings_.emplace_back(buffer);
     }
   }
   if (escaped > 0) {
