@@ -80,6 +80,12 @@ std::vector<std::string> DemSolver::take_warnings() {
   return out;
 }
 
+std::vector<std::string> DemSolver::take_notes() {
+  std::vector<std::string> out;
+  out.swap(notes_);
+  return out;
+}
+
 namespace {
 
 struct View {
@@ -107,7 +113,8 @@ struct View {
 };
 
 tfx_contact_event make_event(int kind, int wall, std::int64_t i_id, std::int64_t j_id, std::size_t i, std::size_t j,
-                             double overlap, double max_overlap, const Vec3& n, const Vec3& v) {
+                             double overlap, double max_overlap, const Vec3& n, const Vec3& v,
+                             double previous_max_overlap) {
   tfx_contact_event e{};
   e.kind = kind;
   e.wall = wall;
@@ -123,6 +130,7 @@ tfx_contact_event make_event(int kind, int wall, std::int64_t i_id, std::int64_t
   e.relative_velocity[0] = v.x;
   e.relative_velocity[1] = v.y;
   e.relative_velocity[2] = v.z;
+  e.previous_max_overlap = previous_max_overlap;
   return e;
 }
 
@@ -146,7 +154,8 @@ void DemSolver::pair_forces(double dt, bool events) {
       if (!contact::pair_geometry(ri, p.r[j], p.pos(j) - xi, g)) {
         if (st[0] != 0.0) {  // the contact ended: its history goes with it
           if (events)
-            events_.push_back(make_event(TFX_CONTACT_END, 0, p.id[i], p.id[j], i, j, 0.0, st[1], Vec3{}, Vec3{}));
+            events_.push_back(
+                make_event(TFX_CONTACT_END, 0, p.id[i], p.id[j], i, j, 0.0, st[1], Vec3{}, Vec3{}, st[1]));
           st[0] = 0.0;
           st[1] = 0.0;
           double* sp = spring + 3 * static_cast<std::size_t>(slot);
@@ -173,11 +182,12 @@ void DemSolver::pair_forces(double dt, bool events) {
         max_ratio_ids_[1] = p.id[j];
       }
       const bool began = st[0] == 0.0;
+      const double previous_max = st[1];
       st[0] = 1.0;
       st[1] = std::max(st[1], g.overlap);
       if (events)
         events_.push_back(make_event(began ? TFX_CONTACT_BEGIN : TFX_CONTACT_ONGOING, 0, p.id[i], p.id[j], i, j,
-                                     g.overlap, st[1], g.n, vc));
+                                     g.overlap, st[1], g.n, vc, previous_max));
     }
   }
 }
@@ -205,15 +215,15 @@ void DemSolver::wall_forces(double dt, bool events) {
       ContactGeometry g;
       Vec3 to_wall{};
       bool touching = false;
-      if (wall) {
-        (a == 0 ? to_wall.x : a == 1 ? to_wall.y : to_wall.z) = -wall->inward;
+      if (wall) (a == 0 ? to_wall.x : a == 1 ? to_wall.y : to_wall.z) = -wall->inward;
+      // Over a hole of the face (an outlet) or an open part of it, the particle feels no wall.
+      if (wall && wall->covers(p.x[i], p.y[i], p.z[i]))
         touching = contact::wall_geometry(p.r[i], to_wall, wall->inward * (coord[i] - wall->position), g);
-      }
       if (!touching) {
         if (st[i] != 0.0) {  // the contact ended (or the particle crossed to the other side)
           if (events && wall)
             events_.push_back(make_event(TFX_CONTACT_END, wall->number, p.id[i], -wall->number, i, 0, 0.0, st[i],
-                                         to_wall, Vec3{}));
+                                         to_wall, Vec3{}, st[i]));
           st[i] = 0.0;
           sx[i] = sy[i] = sz[i] = 0.0;
         }
@@ -237,10 +247,11 @@ void DemSolver::wall_forces(double dt, bool events) {
         max_ratio_ids_[1] = -wall->number;
       }
       const bool began = st[i] == 0.0;
+      const double previous_max = st[i];
       st[i] = std::max(st[i], g.overlap);
       if (events)
         events_.push_back(make_event(began ? TFX_CONTACT_BEGIN : TFX_CONTACT_ONGOING, wall->number, p.id[i],
-                                     -wall->number, i, 0, g.overlap, st[i], g.n, vc));
+                                     -wall->number, i, 0, g.overlap, st[i], g.n, vc, previous_max));
     }
   }
 }
@@ -257,7 +268,7 @@ void DemSolver::compute_forces(double dt, bool deliver_events) {
 bool DemSolver::check_particles(double time) {
   View p(particles_);
   const std::size_t n = particles_.size();
-  std::size_t escaped = 0;
+  std::size_t escaped = 0, outflowed = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.z[i]) || !std::isfinite(p.vx[i]) ||
         !std::isfinite(p.vy[i]) || !std::isfinite(p.vz[i])) {
@@ -271,8 +282,19 @@ bool DemSolver::check_particles(double time) {
       return false;
     }
     if (domain_.contains(p.x[i], p.y[i], p.z[i])) continue;
-    if (escaped == 0) escape_flags_.assign(n, 0);  // only when something left: escapes are rare
+    if (escaped + outflowed == 0) escape_flags_.assign(n, 0);  // only when something left: that is rare
     escape_flags_[i] = 1;
+    // Through an outlet it is an outflow (MFIX des/mass_outflow_dem.f deletes it), not a problem.
+    std::size_t k = 0;
+    while (k < domain_.outlets.size() && !domain_.outlets[k].passed(p.x[i], p.y[i], p.z[i])) ++k;
+    if (k < domain_.outlets.size()) {
+      ++outflowed;
+      ++outflows_this_advance_[k];
+      ++stats_.outflows_by_outlet[k];
+      stats_.outflow_mass += p.m[i];
+      continue;
+    }
+    stats_.escaped_mass += p.m[i];
     if (++escaped <= 3) {
       char buffer[200];
       std::snprintf(buffer, sizeof buffer, "particle %lld left the domain at t = %.6E s (x, y, z = %.4E, %.4E, %.4E)",
@@ -280,9 +302,10 @@ bool DemSolver::check_particles(double time) {
       warnings_.emplace_back(buffer);
     }
   }
-  if (escaped > 0) {
+  if (escaped + outflowed > 0) {
     particles_.remove_flagged(escape_flags_);
     stats_.escapes += static_cast<long>(escaped);
+    stats_.outflows += static_cast<long>(outflowed);
     if (escaped > 3) warnings_.push_back(std::to_string(escaped) + " particles left the domain in this substep");
     neighbors_.build(particles_, domain_.search_box());
   }
@@ -292,6 +315,8 @@ bool DemSolver::check_particles(double time) {
 bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravity, DesHooks& hooks) {
   if (!prepared_) prepare(false);
   max_ratio_step_ = 0.0;
+  outflows_this_advance_.assign(domain_.outlets.size(), 0);
+  stats_.outflows_by_outlet.resize(domain_.outlets.size(), 0);
   const long substeps = std::max(1L, static_cast<long>(std::ceil(dt / settings_.dtsolid * (1.0 - 1e-12))));
   const bool events = hooks.wants_contact_events();
   if (!hooks.call(DesCallPoint::Usr0, t, settings_.dtsolid)) return false;
@@ -320,6 +345,16 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
     if (!hooks.call(DesCallPoint::Usr2, time, h)) return false;
   }
   stats_.max_overlap_ratio = max_ratio_step_;
+  // One note per outlet and fluid step, not per particle: a discharging hopper is normal.
+  for (std::size_t k = 0; k < domain_.outlets.size(); ++k)
+    if (outflows_this_advance_[k] > 0) {
+      const Outlet& o = domain_.outlets[k];
+      char buffer[200];
+      std::snprintf(buffer, sizeof buffer, "%ld particle(s) left through outlet BC %d (%s, wall %d) up to t = %.6E s; "
+                    "%ld since the start", outflows_this_advance_[k], o.bc, o.type.c_str(), o.wall_number, time,
+                    stats_.outflows_by_outlet[k]);
+      notes_.emplace_back(buffer);
+    }
   if (max_ratio_step_ > settings_.overlap_abort) {
     char buffer[400];
     std::snprintf(buffer, sizeof buffer,

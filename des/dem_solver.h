@@ -47,6 +47,10 @@ struct DemStats {
   std::size_t contacts = 0;           // particle-particle + wall contacts in the last substep
   double max_overlap_ratio = 0.0;     // largest overlap / smaller radius in the last fluid step
   long escapes = 0;                   // particles that left the box since the start of the run
+  double escaped_mass = 0.0;          // kg, of those
+  long outflows = 0;                  // particles removed through outlets (PO, MO) since the start
+  double outflow_mass = 0.0;          // kg, of those
+  std::vector<long> outflows_by_outlet;  // per Domain::outlets entry
   long substeps = 0;                  // substeps since the start of this invocation
 };
 
@@ -76,6 +80,8 @@ class DemSolver {
   const std::string& failure() const { return failure_; }
   // Warnings raised in the last advance (overlap, escapes), for the log.
   std::vector<std::string> take_warnings();
+  // Notes of the last advance that are no problem (outflows through outlets), for the log.
+  std::vector<std::string> take_notes();
 
   // Neighbour pair payload handles: tangential spring (3), contact state (2: in contact, max overlap).
   std::size_t spring_payload() const { return spring_payload_; }
@@ -102,6 +108,8 @@ class DemSolver {
   std::vector<tfx_contact_event> events_;
   std::vector<std::uint8_t> escape_flags_;
   std::vector<std::string> warnings_;
+  std::vector<std::string> notes_;
+  std::vector<long> outflows_this_advance_;  // per outlet
   std::string failure_;
   double max_ratio_step_ = 0.0;
   std::int64_t max_ratio_ids_[2] = {0, 0};
