@@ -337,7 +337,8 @@ void NeighborList::build(ParticleStore& store, const SearchBox& box) {
 }
 
 bool NeighborList::displaced_beyond_half_skin(const ParticleStore& store) const {
-  const double limit = 0.25 * settings_.skin * settings_.skin;
+  const double margin = settings_.rebuild_margin > 0.0 ? settings_.rebuild_margin : settings_.skin;
+  const double limit = 0.25 * margin * margin;
   const double* x = store.real(Real::X);
   const double* y = store.real(Real::Y);
   const double* z = store.real(Real::Z);

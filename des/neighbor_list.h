@@ -33,6 +33,8 @@ class NeighborList {
     double skin = 0.0;            // m, added to r_i + r_j; > 0
     long rebuild_interval = 0;    // rebuild at least every n substeps; 0 = displacement only
     long sort_interval = 20;      // re-sort particles by cell every n rebuilds; 0 = never
+    double rebuild_margin = 0.0;  // m, the part of the skin that is spare (rebuild when a particle
+                                  // moved half of it); 0 = all of it (the DEM's list)
   };
   struct Stats {
     long builds = 0;

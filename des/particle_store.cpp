@@ -33,9 +33,11 @@ void ParticleStore::resize(std::size_t n) {
   for (std::size_t c = 0; c < reals_.size(); ++c) reals_[c].resize(n, initial_values_[c]);
   for (auto& c : ints_) c.resize(n, 0);
   size_ = n;
+  ++layout_generation_;
 }
 
 std::size_t ParticleStore::add(double x, double y, double z, double radius, double density, int phase) {
+  ++layout_generation_;
   if (!(radius > 0.0) || !(density > 0.0)) throw std::invalid_argument("particle radius and density must be positive");
   const std::size_t i = size_;
   resize(size_ + 1);
@@ -68,6 +70,7 @@ std::optional<std::size_t> ParticleStore::find_column(std::string_view name) con
 }
 
 void ParticleStore::permute(std::span<const std::uint32_t> order) {
+  ++layout_generation_;
   if (order.size() != size_) throw std::invalid_argument("permutation size differs from particle count");
   scratch_real_.resize(size_);
   scratch_int_.resize(size_);
@@ -96,6 +99,7 @@ std::size_t ParticleStore::remove_flagged(std::span<const std::uint8_t> flags) {
   for (auto& c : reals_) c.resize(kept, 0.0);
   for (auto& c : ints_) c.resize(kept, 0);
   size_ = kept;
+  if (kept != flags.size()) ++layout_generation_;
   return removed;
 }
 

@@ -92,11 +92,16 @@ class ParticleStore {
   // Resizes every column (restart reading); new entries are zero.
   void resize(std::size_t n);
 
+  // Changes whenever particle indices change meaning (add, remove, permute, resize), so that
+  // index-based structures built elsewhere (neighbour lists of modules) know to rebuild.
+  std::uint64_t layout_generation() const { return layout_generation_; }
+
   std::size_t bytes_per_particle() const { return reals_.size() * sizeof(double) + ints_.size() * sizeof(std::int64_t); }
 
  private:
   std::size_t size_ = 0;
   std::int64_t next_id_ = 1;
+  std::uint64_t layout_generation_ = 0;
   std::vector<Column<double>> reals_;
   std::vector<Column<std::int64_t>> ints_;
   std::vector<std::string> real_names_;

@@ -1,6 +1,8 @@
 # model/: the core (input, run control; grid, fluid, parallel and io come with later issues).
 
 file(GLOB TRIBOFIX_KEYWORD_TABLES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/input/keywords/*.cpp")
+# geometry/: BC regions (and later the grid), shared by the DEM and the gas solver.
+file(GLOB TRIBOFIX_GEOMETRY_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/geometry/*.cpp")
 
 target_sources(tribofix_core PRIVATE
   input/diagnostics.cpp
@@ -13,9 +15,11 @@ target_sources(tribofix_core PRIVATE
   input/validation.cpp
   input/keyword_docs.cpp
   ${TRIBOFIX_KEYWORD_TABLES}
+  ${TRIBOFIX_GEOMETRY_SOURCES}
   run/usr_context.cpp
   run/plugin_builder.cpp
   run/plugin_loader.cpp
+  run/module_state.cpp
   run/module_table.cpp
   run/run_log.cpp
   run/restart_file.cpp

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "usr/tribofix_usr.h"
 
@@ -34,6 +35,14 @@ class Module {
   // modules that return true from wants_contact_events() make the DEM collect them.
   virtual bool wants_contact_events() const { return false; }
   virtual void contact_events(tfx_context*, const tfx_contact_event*, std::size_t) {}
+
+  // State that is not a particle column but must survive a restart (e.g. the charge that
+  // tribocharging put on the walls), as numbers. checkpoint() is called at every restart write;
+  // restore() once, right after the module is created by a RESTART_1 run, with what the last
+  // checkpoint() returned (empty if the restart file has none). restore returns false (after
+  // tfx_fail) when the data cannot be used.
+  virtual std::vector<double> checkpoint() const { return {}; }
+  virtual bool restore(tfx_context*, std::span<const double>) { return true; }
 };
 
 struct ModuleEntry {
@@ -44,6 +53,9 @@ struct ModuleEntry {
   bool (*selected)(const tfx_context* ctx);
   // Creates the module for a run; on failure calls tfx_fail and returns nullptr.
   std::unique_ptr<Module> (*create)(tfx_context* ctx);
+  // Checks the module's keywords when it is selected (input validation, also by --check):
+  // problems go to tfx_input_error / tfx_input_warning, which name the file and line. May be null.
+  void (*validate)(tfx_context* ctx);
 };
 
 }  // namespace tribofix::usr

@@ -39,7 +39,7 @@ module tribofix_usr
   public :: c_ptr, c_double, c_int, c_long, c_size_t, c_char, c_null_char, c_null_ptr, c_associated
 
   ! ---- constants of tribofix_usr.h (keep in sync; the tests compare TFX_ABI_VERSION) ----
-  integer(c_int), parameter, public :: TFX_ABI_VERSION = 1
+  integer(c_int), parameter, public :: TFX_ABI_VERSION = 2
 
   integer(c_int), parameter, public :: TFX_KW_REAL = 1, TFX_KW_INTEGER = 2, TFX_KW_LOGICAL = 3, &
                                        TFX_KW_STRING = 4
@@ -73,6 +73,24 @@ module tribofix_usr
     integer(c_int) :: flags = 0           ! TFX_KW_KEEP_CASE, TFX_KW_REQUIRED
     type(c_ptr) :: accepted = c_null_ptr  ! TFX_KW_IGNORED: the harmless values
   end type tfx_keyword_spec
+
+  ! tfx_contact_event, field for field: what a plugin's tfx_usr_contact_des receives, e.g.
+  !   subroutine tfx_usr_contact_des(ctx, events, count) bind(C, name="tfx_usr_contact_des")
+  !     type(c_ptr), value :: ctx
+  !     type(tfx_contact_event), intent(in) :: events(*)
+  !     integer(c_size_t), value :: count
+  ! Indices i, j are 0-based (C); ids are MFIX's 1-based global ids.
+  integer(c_int), parameter, public :: TFX_CONTACT_BEGIN = 0, TFX_CONTACT_ONGOING = 1, &
+                                       TFX_CONTACT_END = 2
+  type, bind(C), public :: tfx_contact_event
+    integer(c_int) :: kind = 0
+    integer(c_int) :: wall = 0
+    integer(c_int64_t) :: i_id = 0, j_id = 0
+    integer(c_size_t) :: i = 0, j = 0
+    real(c_double) :: overlap = 0, max_overlap = 0
+    real(c_double) :: normal(3) = 0, relative_velocity(3) = 0
+    real(c_double) :: previous_max_overlap = 0
+  end type tfx_contact_event
 
   ! The hook signature (tfx_hook_fn), e.g. for procedure(tfx_hook_fn), pointer :: p.
   abstract interface

@@ -27,7 +27,7 @@
 extern "C" {
 #endif
 
-#define TFX_ABI_VERSION 1
+#define TFX_ABI_VERSION 2
 
 /* ---- keyword descriptions (the registry's row type; modules and plugins may add rows) ---- */
 
@@ -111,6 +111,11 @@ int tfx_usr_c(const tfx_context* ctx, int i, double* value);
 /* Messages: level 0 error, 1 warning, 2 status, 3 info (as MFIX's -l levels). Goes to the
  * console (filtered by -l) and to RUN_NAME.LOG. */
 void tfx_log(const tfx_context* ctx, int level, const char* message);
+/* Input problems found by a module's validate function (ModuleEntry::validate): reported as
+ * "file:line: KEYWORD: message" with the line where the keyword (element index, 0 = scalar or
+ * element 1) was given, all at once before the run starts. Outside validation: TFX_UNKNOWN. */
+int tfx_input_error(tfx_context* ctx, const char* keyword, int index, const char* message);
+int tfx_input_warning(tfx_context* ctx, const char* keyword, int index, const char* message);
 /* A hook's failure: the run stops after the hook returns, with this message, exit code 1. */
 void tfx_fail(tfx_context* ctx, const char* message);
 /* Ask for a clean stop at the end of the current step (as the MFIX.STOP file does). */
@@ -126,7 +131,9 @@ size_t tfx_particle_count(const tfx_context* ctx);
 double* tfx_particle_column(tfx_context* ctx, const char* name);       /* NULL: no such column */
 const int64_t* tfx_particle_ids(const tfx_context* ctx);     /* global ids, 1-based */
 const int64_t* tfx_particle_phases(const tfx_context* ctx);  /* solids phase, 1-based */
-/* Adds a real column (no-op returning 0 if it exists); call from usr0 or usr0_des. 0 = ok. */
+/* Adds a real column (no-op returning 0 if it exists); call when created, in usr0 or usr0_des.
+ * Before the particles exist (a module being created) the column is added when they are loaded.
+ * 0 = ok. Columns follow the particles through output and restart. */
 int tfx_particle_add_column(tfx_context* ctx, const char* name, double initial_value);
 double tfx_dtsolid(const tfx_context* ctx); /* current DEM substep, s (0 without DEM) */
 double tfx_des_time(const tfx_context* ctx); /* time at the current DEM substep, s */
@@ -145,8 +152,55 @@ typedef struct {
   double max_overlap;    /* m, largest overlap of this contact so far */
   double normal[3];      /* unit normal from i to j (into the wall) */
   double relative_velocity[3]; /* of i relative to j at the contact point, m/s */
+  double previous_max_overlap; /* m, max_overlap before this substep (0 at BEGIN): the contact's
+                                  largest overlap grew by max_overlap - previous_max_overlap */
 } tfx_contact_event;
 typedef void (*tfx_contact_hook_fn)(tfx_context* ctx, const tfx_contact_event* events, size_t count);
+/* A case plugin receives them by exporting this hook (then the DEM collects events; without it,
+ * and without a module that wants them, it does not). */
+void tfx_usr_contact_des(tfx_context* ctx, const tfx_contact_event* events, size_t count);
+
+/* ---- run facts ---- */
+int tfx_restarted(const tfx_context* ctx); /* 1 when this run continues from a restart file */
+
+/* ---- DEM domain and walls ----
+ * The box, and the walls particles collide with (box faces and wall BC regions), as planes
+ * normal to an axis. Wall numbers are those of the contact events. */
+typedef struct {
+  int number;          /* 1..6 box faces x-, x+, y-, y+, z-, z+; BC regions above */
+  int axis;            /* 0 x, 1 y, 2 z */
+  double position;     /* plane coordinate along axis, m */
+  double inward;       /* +1: the domain is on the positive side of the plane, -1 otherwise */
+} tfx_wall;
+void tfx_domain_box(const tfx_context* ctx, double lo[3], double hi[3]); /* m; zeros without DEM */
+size_t tfx_wall_count(const tfx_context* ctx);
+int tfx_wall_info(const tfx_context* ctx, size_t index, tfx_wall* wall); /* TFX_OK or TFX_UNKNOWN */
+
+/* ---- charge on the walls ----
+ * Each wall is divided into the cells of the case's grid (IMAX/JMAX/KMAX over the box; one cell
+ * per face without a grid). Tribocharging deposits the charge a wall gains at the cell under the
+ * contact point; field models read every cell's centre (on the wall plane) and charge. The core
+ * keeps it through restarts. */
+int tfx_wall_charge_add(tfx_context* ctx, int wall_number, const double point[3], double charge); /* TFX_OK/UNKNOWN */
+size_t tfx_wall_charge_cells(const tfx_context* ctx, const double** centres_xyz, const double** charges);
+double tfx_wall_charge_total(const tfx_context* ctx); /* C */
+
+/* ---- pair lists (for pair forces beyond contact range) ----
+ * tfx_pair_list_open (in usr0 or when the module is created: once) asks for every pair with
+ * centre distance < r_i + r_j + range; returns a handle >= 0, or -1 when range is not finite
+ * and >= 0 or the run has no DEM. tfx_pair_list_get gives the current list as a half list in
+ * CSR form: the partners of particle i are partners[offsets[i] .. offsets[i+1]) (each pair once,
+ * indices into the particle columns). It may hold more pairs than asked (a rebuild margin):
+ * test the distance. Valid until the next substep. Returns the pair count, or 0 on a bad handle. */
+int tfx_pair_list_open(tfx_context* ctx, double range);
+size_t tfx_pair_list_get(tfx_context* ctx, int handle, const uint32_t** offsets, const uint32_t** partners);
+
+/* ---- monitor columns ----
+ * A module adds its own columns to RUN_NAME_monitor.csv: declare them before the run starts
+ * (when the module is created; the file's header is written before usr0), then set a value
+ * whenever it changes; each row writes the last value set. Names: no ',' '"' or line break. */
+int tfx_monitor_add(tfx_context* ctx, const char* name);                 /* TFX_OK or TFX_UNKNOWN */
+int tfx_monitor_set(tfx_context* ctx, const char* name, double value);   /* TFX_OK or TFX_UNKNOWN */
 
 /* Hook signature. */
 typedef void (*tfx_hook_fn)(tfx_context* ctx);

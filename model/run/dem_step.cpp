@@ -8,6 +8,7 @@
 #include "des/io/snapshot_writer.h"
 #include "des/io/vtp_writer.h"
 #include "des/particle_source.h"
+#include "des/wall_charge.h"
 #include "model/run/usr_context.h"
 
 namespace tribofix::run {
@@ -56,6 +57,16 @@ class ContactHistorySection final : public RestartSection {
   bool loaded_ = false;
 };
 
+// Cells of the case's grid along x, y, z (IMAX/JMAX/KMAX; 1 where undefined or NO_K).
+std::array<int, 3> grid_cells(const input::Deck& deck) {
+  std::array<int, 3> cells{1, 1, 1};
+  const char* names[3] = {"IMAX", "JMAX", "KMAX"};
+  for (std::size_t a = 0; a < 3; ++a)
+    if (deck.defined(names[a])) cells[a] = static_cast<int>(std::max<long>(1, deck.integer(names[a])));
+  if (deck.logical("NO_K")) cells[2] = 1;
+  return cells;
+}
+
 class DemStep final : public StepStage {
  public:
   DemStep(const input::Deck& deck, std::filesystem::path input_file, std::filesystem::path run_dir)
@@ -64,6 +75,7 @@ class DemStep final : public StepStage {
         run_dir_(std::move(run_dir)),
         read_section_(restored_) {
     read_section_.add_part(history_);
+    read_section_.add_part(wall_charges_);
   }
 
   const char* name() const override { return "DEM"; }
@@ -97,6 +109,9 @@ class DemStep final : public StepStage {
       if (!refuse_initial_overlaps(ctx, services, particles)) return;
     }
     solver_ = des::make_dem_solver(deck_, input_file_.string(), std::move(particles));
+    // Columns the modules asked for while being created (e.g. "charge"); a restored store has them.
+    for (const auto& [column, initial_value] : ctx->pending_columns) solver_->particles().add_column(column, initial_value);
+    ctx->pending_columns.clear();
     solver_->prepare(restarted);
     if (restarted && !history_.apply(*solver_)) {
       tfx_fail(ctx, "the contact history in the restart file does not match the restored particles' neighbour "
@@ -107,9 +122,22 @@ class DemStep final : public StepStage {
     history_.attach(solver_.get());
     write_section_ = std::make_unique<des::io::ParticleRestartSection>(solver_->particles());
     write_section_->add_part(history_);
+    write_section_->add_part(wall_charges_);
+    if (!wall_charges_.configure(solver_->domain(), grid_cells(deck_))) {
+      tfx_fail(ctx, "the wall charge in the restart file does not fit this case's walls and grid (IMAX/JMAX/KMAX or "
+                    "the wall BC regions changed since it was written)");
+      return;
+    }
+    ctx->wall_charges = &wall_charges_;
 
     const des::DemSettings& settings = solver_->settings();
     ctx->particles = &solver_->particles();
+    ctx->domain = &solver_->domain();
+    pair_lists_ = std::make_unique<des::PairLists>(settings.skin);
+    for (double range : ctx->pending_pair_ranges) pair_lists_->open(range);
+    ctx->pending_pair_ranges.clear();
+    ctx->pair_lists = pair_lists_.get();
+    ctx_ = ctx;
     ctx->dtsolid = settings.dtsolid;
     ctx->des_time = ctx->time;
     char line[300];
@@ -132,7 +160,10 @@ class DemStep final : public StepStage {
     vtp_ = std::make_unique<des::io::VtpOutput>(des::io::vtp_series_from_deck(deck_, ctx->run_name), run_dir_);
     monitor_ = std::make_unique<des::io::MonitorCsv>(des::io::MonitorCsv::path_for(run_dir_, ctx->run_name));
     monitor_->add_dem_columns();
+    monitor_->add_column("outflows");
     try {
+      for (const std::string& column : ctx->monitor_columns) monitor_->add_column(column);
+      ctx->monitor_started = true;
       snapshots_->start(ctx->time, ctx->dt, restarted);
       vtp_->start(ctx->time, ctx->dt, restarted);
       monitor_->start(restarted, ctx->time);
@@ -182,6 +213,7 @@ class DemStep final : public StepStage {
       if (!ctx->failed) tfx_fail(ctx, solver_->failure().c_str());
     }
     for (const std::string& warning : solver_->take_warnings()) services_->log(1, warning);
+    for (const std::string& note : solver_->take_notes()) services_->log(2, note);
     ctx->particles = &solver_->particles();
   }
 
@@ -205,6 +237,9 @@ class DemStep final : public StepStage {
     monitor_->set("max_overlap_over_diameter", 0.5 * stats.max_overlap_ratio);
     monitor_->set("contacts", static_cast<double>(stats.contacts));
     monitor_->set("escapes", static_cast<double>(stats.escapes));
+    monitor_->set("outflows", static_cast<double>(stats.outflows));
+    if (ctx_)
+      for (const auto& [column, value] : ctx_->monitor_values) monitor_->set(column, value);
     monitor_->write_row(time);
   }
 
@@ -238,12 +273,15 @@ class DemStep final : public StepStage {
   std::filesystem::path run_dir_;
   des::ParticleStore restored_;
   ContactHistorySection history_;
+  des::WallCharges wall_charges_;
   des::io::ParticleRestartSection read_section_;
   std::unique_ptr<des::io::ParticleRestartSection> write_section_;
   std::unique_ptr<des::DemSolver> solver_;
   std::unique_ptr<des::io::SnapshotWriter> snapshots_;
   std::unique_ptr<des::io::VtpOutput> vtp_;
   std::unique_ptr<des::io::MonitorCsv> monitor_;
+  std::unique_ptr<des::PairLists> pair_lists_;
+  tfx_context* ctx_ = nullptr;
   StageServices* services_ = nullptr;
 };
 

@@ -94,9 +94,11 @@ Plugin Plugin::load(const std::filesystem::path& library) {
     hooks.*slot.member = symbol_as<tfx_hook_fn>(handle.get(), slot.symbol);
     any = any || hooks.*slot.member != nullptr;
   }
+  hooks.contact_des = symbol_as<tfx_contact_hook_fn>(handle.get(), "tfx_usr_contact_des");
+  any = any || hooks.contact_des != nullptr;
   if (!any) {
     throw PluginError("usr library " + path.string() +
-                      " exports none of the hooks tfx_usr0..tfx_usr3, tfx_usr0_des..tfx_usr3_des "
+                      " exports none of the hooks tfx_usr0..tfx_usr3, tfx_usr0_des..tfx_usr3_des, tfx_usr_contact_des "
                       "(C++ hooks must be declared extern \"C\"; Fortran hooks need "
                       "bind(C, name=\"tfx_usr1\") and the like)");
   }
@@ -108,6 +110,7 @@ std::vector<std::string> Plugin::hook_names() const {
   for (const HookSlot& slot : kHookSlots) {
     if (hooks_.*slot.member != nullptr) names.emplace_back(slot.mfix_name);
   }
+  if (hooks_.contact_des) names.emplace_back("usr_contact_des");
   return names;
 }
 

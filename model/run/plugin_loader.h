@@ -27,6 +27,7 @@ class PluginError : public std::runtime_error {
 // The hooks a plugin provides; a null pointer means "not provided" (a no-op for the caller).
 struct PluginHooks {
   tfx_hook_fn usr0{}, usr1{}, usr2{}, usr3{}, usr0_des{}, usr1_des{}, usr2_des{}, usr3_des{};
+  tfx_contact_hook_fn contact_des{};  // tfx_usr_contact_des: the DEM's contact events
 };
 
 class Plugin {

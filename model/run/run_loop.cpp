@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "model/run/module_state.h"
 #include "model/run/module_table.h"
 #include "model/run/restart_file.h"
 #include "model/run/run_validation.h"
@@ -102,7 +103,8 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
       return 1;
     }
   }
-  std::vector<RestartSection*> sections;
+  ModuleStateSection module_state;
+  std::vector<RestartSection*> sections{&module_state};
   for (const auto& stage : stages)
     for (RestartSection* section : stage->restart_sections()) sections.push_back(section);
   RunState state{deck.real("TIME"), initial_dt(deck), 0};
@@ -141,6 +143,9 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
   ctx.run_dir = std::filesystem::absolute(options.run_dir).string();
   const std::filesystem::path case_dir = std::filesystem::absolute(options.input_file).parent_path();
   ctx.case_dir = case_dir.string();
+  ctx.restarted = restart;
+  for (const auto& stage : stages)
+    if (std::string_view(stage->name()) == "DEM") ctx.dem_enabled = true;
 
   const auto failed = [&](const std::string& where) {
     if (!ctx.failed) return false;
@@ -159,6 +164,11 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
       return 1;
     }
     log.write(LogLevel::Info, std::string("module ") + entry.name + ": " + entry.doc);
+    if (restart && (!module->restore(&ctx, module_state.saved(entry.name)) || failed(std::string("module ") + entry.name))) {
+      if (!ctx.failed) log.write(LogLevel::Error, std::string("module ") + entry.name + " could not restore its state");
+      return 1;
+    }
+    module_state.add(entry.name, module.get());
     modules.push_back(std::move(module));
   }
   for (auto& module : extra_modules) modules.push_back(std::move(module));
@@ -221,7 +231,7 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
 
   const auto save_restart = [&] {
     try {
-      std::vector<const RestartSection*> parts;
+      std::vector<const RestartSection*> parts{&module_state};
       for (const auto& stage : stages) {
         stage->prepare_restart();
         for (const RestartSection* section : stage->restart_sections()) parts.push_back(section);

@@ -4,6 +4,8 @@
 
 #include <cstring>
 
+#include "model/input/validation.h"
+
 namespace {
 
 using tribofix::input::Deck;
@@ -119,8 +121,13 @@ const int64_t* tfx_particle_phases(const tfx_context* ctx) {
 }
 
 int tfx_particle_add_column(tfx_context* ctx, const char* name, double initial_value) {
-  if (!ctx || !ctx->particles || !name || !*name) return TFX_UNKNOWN;
+  if (!ctx || !name || !*name) return TFX_UNKNOWN;
   try {
+    if (!ctx->particles) {
+      if (!ctx->dem_enabled) return TFX_UNKNOWN;
+      ctx->pending_columns.emplace_back(name, initial_value);
+      return TFX_OK;
+    }
     ctx->particles->add_column(name, initial_value);
     return TFX_OK;
   } catch (...) {
@@ -135,6 +142,120 @@ void tfx_request_stop(tfx_context* ctx, const char* reason) {
   if (!ctx) return;
   ctx->stop_requested = true;
   ctx->stop_reason = reason ? reason : "requested by a hook";
+}
+
+namespace {
+int report_input(tfx_context* ctx, const char* keyword, int index, const char* message, bool error) {
+  if (!ctx || !ctx->diagnostics || !ctx->deck || !keyword || !message) return TFX_UNKNOWN;
+  try {
+    const std::string name = tribofix::input::to_upper(keyword);
+    Index element;
+    if (index > 0) element.at[0] = index;
+    const tribofix::input::SourceLocation where = tribofix::input::location_of(*ctx->deck, name, ctx->input_file, element);
+    if (error) ctx->diagnostics->error(where, name, message);
+    else ctx->diagnostics->warning(where, name, message);
+    return TFX_OK;
+  } catch (...) {
+    return TFX_UNKNOWN;
+  }
+}
+}  // namespace
+
+int tfx_input_error(tfx_context* ctx, const char* keyword, int index, const char* message) {
+  return report_input(ctx, keyword, index, message, true);
+}
+int tfx_input_warning(tfx_context* ctx, const char* keyword, int index, const char* message) {
+  return report_input(ctx, keyword, index, message, false);
+}
+
+int tfx_restarted(const tfx_context* ctx) { return ctx && ctx->restarted ? 1 : 0; }
+
+void tfx_domain_box(const tfx_context* ctx, double lo[3], double hi[3]) {
+  for (std::size_t d = 0; d < 3; ++d) {
+    lo[d] = ctx && ctx->domain ? ctx->domain->lo[d] : 0.0;
+    hi[d] = ctx && ctx->domain ? ctx->domain->hi[d] : 0.0;
+  }
+}
+
+size_t tfx_wall_count(const tfx_context* ctx) { return ctx && ctx->domain ? ctx->domain->walls.size() : 0; }
+
+int tfx_wall_info(const tfx_context* ctx, size_t index, tfx_wall* wall) {
+  if (!ctx || !ctx->domain || !wall || index >= ctx->domain->walls.size()) return TFX_UNKNOWN;
+  const tribofix::des::Wall& w = ctx->domain->walls[index];
+  wall->number = w.number;
+  wall->axis = w.axis;
+  wall->position = w.position;
+  wall->inward = w.inward;
+  return TFX_OK;
+}
+
+int tfx_pair_list_open(tfx_context* ctx, double range) {
+  if (!ctx || !(range >= 0.0) || !(range < 1e300)) return -1;
+  try {
+    if (ctx->pair_lists) return ctx->pair_lists->open(range);
+    if (!ctx->dem_enabled) return -1;
+    // Before the DEM exists: the handle is the position among the ranges asked for so far
+    // (PairLists::open merges equal ranges the same way).
+    for (std::size_t h = 0; h < ctx->pending_pair_ranges.size(); ++h)
+      if (ctx->pending_pair_ranges[h] == range) return static_cast<int>(h);
+    ctx->pending_pair_ranges.push_back(range);
+    return static_cast<int>(ctx->pending_pair_ranges.size() - 1);
+  } catch (...) {
+    return -1;
+  }
+}
+
+size_t tfx_pair_list_get(tfx_context* ctx, int handle, const uint32_t** offsets, const uint32_t** partners) {
+  if (!ctx || !ctx->pair_lists || !ctx->particles || !ctx->domain) return 0;
+  try {
+    const tribofix::des::NeighborList& list = ctx->pair_lists->get(handle, *ctx->particles, ctx->domain->search_box());
+    if (offsets) *offsets = list.offsets().data();
+    if (partners) *partners = list.partners().data();
+    return list.pair_count();
+  } catch (...) {
+    return 0;
+  }
+}
+
+int tfx_wall_charge_add(tfx_context* ctx, int wall_number, const double point[3], double charge) {
+  if (!ctx || !ctx->wall_charges || !point) return TFX_UNKNOWN;
+  return ctx->wall_charges->deposit(wall_number, point, charge) ? TFX_OK : TFX_UNKNOWN;
+}
+
+size_t tfx_wall_charge_cells(const tfx_context* ctx, const double** centres_xyz, const double** charges) {
+  if (!ctx || !ctx->wall_charges) return 0;
+  if (centres_xyz) *centres_xyz = ctx->wall_charges->centres().data();
+  if (charges) *charges = ctx->wall_charges->charges().data();
+  return ctx->wall_charges->cell_count();
+}
+
+double tfx_wall_charge_total(const tfx_context* ctx) {
+  return ctx && ctx->wall_charges ? ctx->wall_charges->total() : 0.0;
+}
+
+int tfx_monitor_add(tfx_context* ctx, const char* name) {
+  if (!ctx || !name || !*name || ctx->monitor_started) return TFX_UNKNOWN;
+  const std::string text(name);
+  if (text.find_first_of(",\"\r\n") != std::string::npos) return TFX_UNKNOWN;
+  for (const std::string& existing : ctx->monitor_columns)
+    if (existing == text) return TFX_OK;
+  ctx->monitor_columns.push_back(text);
+  return TFX_OK;
+}
+
+int tfx_monitor_set(tfx_context* ctx, const char* name, double value) {
+  if (!ctx || !name) return TFX_UNKNOWN;
+  const auto it = ctx->monitor_values.find(std::string_view(name));
+  if (it != ctx->monitor_values.end()) {
+    it->second = value;
+    return TFX_OK;
+  }
+  for (const std::string& existing : ctx->monitor_columns)
+    if (existing == name) {
+      ctx->monitor_values.emplace(existing, value);
+      return TFX_OK;
+    }
+  return TFX_UNKNOWN;
 }
 
 }  // extern "C"

@@ -2,16 +2,26 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "des/domain.h"
+#include "des/pair_lists.h"
+#include "des/wall_charge.h"
 #include "des/particle_store.h"
 #include "model/input/deck.h"
+#include "model/input/diagnostics.h"
 #include "model/run/run_log.h"
 #include "usr/tribofix_usr.h"
 
 struct tfx_context {
   const tribofix::input::Deck* deck = nullptr;
   tribofix::run::RunLog* log = nullptr;
+  // Set only while modules validate their keywords (tfx_input_error / tfx_input_warning).
+  tribofix::input::Diagnostics* diagnostics = nullptr;
+  std::string input_file;
 
   double time = 0.0;
   double dt = 0.0;
@@ -24,10 +34,24 @@ struct tfx_context {
   std::string run_dir;
   std::string case_dir;
 
+  bool restarted = false;
+
   // DEM state (null / 0 without particles).
   tribofix::des::ParticleStore* particles = nullptr;
+  const tribofix::des::Domain* domain = nullptr;
+  tribofix::des::PairLists* pair_lists = nullptr;
+  tribofix::des::WallCharges* wall_charges = nullptr;
   double dtsolid = 0.0;
   double des_time = 0.0;
+  bool dem_enabled = false;  // the run has a DEM stage (set before modules are created)
+
+  // Asked for before the particles or the monitor exist (modules being created); the DEM stage
+  // applies them when it starts. Pair list ranges get their handles in order of asking.
+  std::vector<std::pair<std::string, double>> pending_columns;
+  std::vector<double> pending_pair_ranges;
+  std::vector<std::string> monitor_columns;           // declared, in order
+  std::map<std::string, double, std::less<>> monitor_values;  // last value set
+  bool monitor_started = false;
 
   bool failed = false;  // a hook called tfx_fail
   std::string failure;

@@ -21,6 +21,10 @@ class UsrPluginModule final : public usr::Module {
   void usr1_des(tfx_context* ctx) override { call(plugin_.hooks().usr1_des, ctx); }
   void usr2_des(tfx_context* ctx) override { call(plugin_.hooks().usr2_des, ctx); }
   void usr3_des(tfx_context* ctx) override { call(plugin_.hooks().usr3_des, ctx); }
+  bool wants_contact_events() const override { return plugin_.hooks().contact_des != nullptr; }
+  void contact_events(tfx_context* ctx, const tfx_contact_event* events, std::size_t count) override {
+    plugin_.hooks().contact_des(ctx, events, count);
+  }
 
  private:
   static void call(tfx_hook_fn hook, tfx_context* ctx) {
@@ -70,6 +74,7 @@ const usr::ModuleEntry& usr_plugin_module_entry() {
       .keywords = {},
       .selected = selected,
       .create = create,
+      .validate = nullptr,
   };
   return entry;
 }
