@@ -7,3 +7,4 @@ if(NOT TRIBOFIX_BENCH)
 endif()
 
 add_subdirectory(dem_throughput)
+add_subdirectory(es_pair_cost)

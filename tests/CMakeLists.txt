@@ -39,3 +39,15 @@ if(TRIBOFIX_DES_LONG_TESTS)
   target_include_directories(test_des_long PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   gtest_discover_tests(test_des_long PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
 endif()
+
+# Electrostatics tests: tests/electrostatics/*.cpp (label "electrostatics").
+file(GLOB TRIBOFIX_ES_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/electrostatics/*.cpp")
+if(TRIBOFIX_ES_TESTS)
+  add_executable(test_electrostatics ${TRIBOFIX_ES_TESTS})
+  target_link_libraries(test_electrostatics PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+  target_include_directories(test_electrostatics PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_electrostatics PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                                         TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_electrostatics tribofix)
+  gtest_discover_tests(test_electrostatics PROPERTIES LABELS electrostatics DISCOVERY_TIMEOUT 60)
+endif()

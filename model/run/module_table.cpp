@@ -6,17 +6,22 @@
 #include "des/io/output_keywords.h"
 #include "des/io/output_validation.h"
 #include "des/particle_source.h"
+#include "electrostatics/force_models.h"
+#include "electrostatics/tribocharging.h"
 #include "model/input/core_keywords.h"
 #include "model/run/run_validation.h"
+#include "model/run/usr_context.h"
 #include "model/run/usr_plugin_module.h"
 
 namespace tribofix::run {
 
 std::span<const usr::ModuleEntry> builtin_modules() {
-  // Later issues add their modules here (tribocharging, electrostatic force models), each
-  // selected by its own keyword. Order = call order at every hook; the user's plugin stays last
-  // so that its hooks see what the built-in modules did.
-  static const std::array<usr::ModuleEntry, 1> table{
+  // Each selected by its own keyword. Order = call order at every hook: charging sees the contacts
+  // first, then the force models use the new charges; the user's plugin stays last so that its
+  // hooks see what the built-in modules did.
+  static const std::array<usr::ModuleEntry, 3> table{
+      electrostatics::tribocharging_module_entry(),
+      electrostatics::force_model_module_entry(),
       usr_plugin_module_entry(),
   };
   return table;
@@ -31,9 +36,23 @@ input::KeywordRegistry build_registry() {
   return registry;
 }
 
+namespace {
+// The selected modules check their own keywords (ModuleEntry::validate) through a context that
+// carries the diagnostics.
+void validate_modules(const input::Deck& deck, const std::string& input_file, input::Diagnostics& diagnostics) {
+  tfx_context ctx;
+  ctx.deck = &deck;
+  ctx.diagnostics = &diagnostics;
+  ctx.input_file = input_file;
+  ctx.dem_enabled = des::dem_requested(deck);
+  for (const usr::ModuleEntry& module : builtin_modules())
+    if (module.validate && module.selected(&ctx)) module.validate(&ctx);
+}
+}  // namespace
+
 std::vector<input::Validator> input_validators() {
   return {input::check_required, validate_run_control, des::validate_dem, des::validate_particle_sources,
-          des::io::validate_particle_output};
+          des::io::validate_particle_output, validate_modules};
 }
 
 }  // namespace tribofix::run

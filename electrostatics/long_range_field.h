@@ -1,0 +1,65 @@
+// The long-range field of the DIPOLE_LR model (seed eqs. 9-11): the particles' and walls' charge
+// summed per grid cell (eq. 9), the field at each reference cell as the sum over the other cells
+// within a cut-off (eq. 10, in vector form: K Q_c (X_rc - X_c)/|X_rc - X_c|^3), and the force
+// q E of the particle's cell on each particle (eq. 11; the seed prints a minus sign with the
+// field of the surrounding cells, the physical force on q in field E is +q E).
+//
+// Placement: as published, a cell's charge sits at the cell centre; optionally at its charge
+// centroid (physics.md §6: removes the cell-dipole error of the monopole expansion). The
+// reference point is the cell centre in both. The cell's own charge is left out (d = 0).
+//
+// Pure numerics (no usr API): the DIPOLE_LR module fills it and reads it; tests use it directly.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace tribofix::electrostatics {
+
+class CellField {
+ public:
+  struct Grid {
+    std::array<double, 3> lo{0.0, 0.0, 0.0};
+    std::array<double, 3> hi{1.0, 1.0, 1.0};
+    std::array<int, 3> cells{1, 1, 1};
+  };
+  // cutoff: cells whose centres are farther apart are left out, m (infinite = all).
+  void configure(const Grid& grid, double cutoff, bool centroid);
+
+  std::size_t cell_count() const { return charge_.size(); }
+  // The cell of a point (points outside the box go to the nearest cell).
+  std::size_t cell_of(const double x[3]) const;
+  std::array<double, 3> cell_centre(std::size_t cell) const;
+
+  void clear();
+  void add_charge(const double x[3], double q);   // seed eq. 9
+  // Fields at every cell that holds a charge source or is marked as a target (mark_target).
+  void mark_target(std::size_t cell) { target_[cell] = 1; }
+  void compute();                                  // seed eq. 10
+  const double* field(std::size_t cell) const { return &field_[3 * cell]; }  // V/m, E at the cell centre
+  // Where cell c's charge is placed (centre or centroid) and how much it is.
+  std::array<double, 3> source_position(std::size_t cell) const;
+  double charge(std::size_t cell) const { return charge_[cell]; }
+  double cutoff() const { return cutoff_; }
+  long sources_last() const { return sources_last_; }
+
+ private:
+  Grid grid_;
+  std::array<double, 3> width_{};
+  double cutoff_ = 0.0;
+  bool centroid_ = false;
+  std::vector<double> charge_;       // C per cell
+  std::vector<double> moment_;       // sum q x (3 per cell), for the centroid
+  std::vector<double> abs_charge_;   // sum |q| per cell
+  std::vector<std::uint8_t> target_;
+  std::vector<double> field_;        // 3 per cell
+  // Centre placement: the field of a unit charge at cell offset (di, dj, dk), 3 per offset.
+  std::vector<double> kernel_;
+  std::array<int, 3> kernel_half_{};
+  bool use_kernel_ = false;
+  long sources_last_ = 0;
+};
+
+}  // namespace tribofix::electrostatics

@@ -1,0 +1,193 @@
+#include "electrostatics/tribocharging.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "electrostatics/charge_column.h"
+#include "electrostatics/effective_dipole.h"
+#include "electrostatics/es_keywords.h"
+#include "electrostatics/keyword_access.h"
+
+namespace tribofix::electrostatics {
+
+double condenser_transfer(const ChargingPair& pair, double area, double q_i, double r_i, double q_j, double r_j,
+                          bool wall) {
+  const double inv_ri2 = 1.0 / (r_i * r_i);
+  const double inv_rj2 = wall ? 0.0 : 1.0 / (r_j * r_j);
+  const double drive = pair.potential + pair.xi_z_k * (q_i * inv_ri2 - (wall ? 0.0 : q_j * inv_rj2));  // seed eqs. 5-6
+  const double c = pair.coefficient * area;
+  return c * drive / (1.0 + c * pair.xi_z_k * (inv_ri2 + inv_rj2));  // implicit: charges after the transfer
+}
+
+namespace {
+
+constexpr int kMaxPhases = 10;
+
+struct Settings {
+  std::array<double, kMaxPhases + 1> work_function{};  // eV, by phase
+  std::array<double, 7> face_work_function{};          // eV, box faces 1..6
+  double wall_work_function = 0.0;                     // eV, every other wall
+  double eta = 1.0, z_pp = 4e-7, z_pw = 4e-7, xi_pp = 1.0, xi_pw = 2.0, acceleration = 1.0;
+  double breakdown_field = 0.0;                        // V/m, 0 = none
+  bool impact = false;                                 // IMPACT (else INCREMENTAL)
+};
+
+Settings read_settings(const tfx_context* ctx) {
+  Settings s;
+  for (int m = 1; m <= kMaxPhases; ++m)
+    s.work_function[static_cast<std::size_t>(m)] = real_keyword(ctx, "DES_TC_WORK_FUNCTION", m).value_or(0.0);
+  s.wall_work_function = real_keyword(ctx, "DES_TC_WALL_WORK_FUNCTION").value_or(0.0);
+  for (int f = 1; f <= 6; ++f)
+    s.face_work_function[static_cast<std::size_t>(f)] =
+        real_keyword(ctx, "DES_TC_FACE_WORK_FUNCTION", f).value_or(s.wall_work_function);
+  s.eta = real_keyword(ctx, "DES_TC_EFFICIENCY").value_or(1.0);
+  s.z_pp = real_keyword(ctx, "DES_TC_Z_PP").value_or(4e-7);
+  s.z_pw = real_keyword(ctx, "DES_TC_Z_PW").value_or(4e-7);
+  s.xi_pp = real_keyword(ctx, "DES_TC_XI_PP").value_or(1.0);
+  s.xi_pw = real_keyword(ctx, "DES_TC_XI_PW").value_or(2.0);
+  s.acceleration = real_keyword(ctx, "DES_TC_ACCELERATION").value_or(1.0);
+  s.breakdown_field = real_keyword(ctx, "DES_TC_BREAKDOWN_FIELD").value_or(0.0);
+  s.impact = string_keyword(ctx, "DES_TC_TRANSFER") == "IMPACT";
+  return s;
+}
+
+class TriboCharging final : public usr::Module {
+ public:
+  explicit TriboCharging(const Settings& settings) : settings_(settings) {}
+
+  void usr0(tfx_context* ctx) override {
+    initialize_charges(ctx);
+    publish(ctx);
+  }
+  void usr3_des(tfx_context* ctx) override { publish(ctx); }
+
+  bool wants_contact_events() const override { return true; }
+  void contact_events(tfx_context* ctx, const tfx_contact_event* events, std::size_t count) override {
+    double* q = tfx_particle_column(ctx, kChargeColumn);
+    const double* r = tfx_particle_column(ctx, "radius");
+    const double* x[3] = {tfx_particle_column(ctx, "x"), tfx_particle_column(ctx, "y"), tfx_particle_column(ctx, "z")};
+    const int64_t* phase = tfx_particle_phases(ctx);
+    if (!q || !r || !phase) return;
+    const Settings& s = settings_;
+    for (std::size_t e = 0; e < count; ++e) {
+      const tfx_contact_event& ev = events[e];
+      // The transfer area: Hertz contact area pi R* delta (physics.md §5) of the new maximum.
+      double grown = 0.0;
+      if (s.impact) {
+        if (ev.kind == TFX_CONTACT_END) grown = ev.max_overlap;
+      } else if (ev.kind != TFX_CONTACT_END) {
+        grown = ev.max_overlap - ev.previous_max_overlap;
+      }
+      if (!(grown > 0.0)) continue;
+      const std::size_t i = ev.i;
+      const double phi_i = s.work_function[static_cast<std::size_t>(std::clamp<int64_t>(phase[i], 1, kMaxPhases))];
+      if (ev.wall == 0) {
+        const std::size_t j = ev.j;
+        const double r_star = r[i] * r[j] / (r[i] + r[j]);
+        const double phi_j = s.work_function[static_cast<std::size_t>(std::clamp<int64_t>(phase[j], 1, kMaxPhases))];
+        const ChargingPair pair{s.acceleration * s.eta * vacuum_permittivity / s.z_pp,
+                                s.xi_pp * s.z_pp * coulomb_constant, phi_i - phi_j};
+        const double dq = condenser_transfer(pair, pi * r_star * grown, q[i], r[i], q[j], r[j], false);
+        q[i] -= dq;  // seed eq. 5: i gives dq to j; the pair's total is unchanged
+        q[j] += dq;
+        limit(q[i], r[i]);
+        limit(q[j], r[j]);
+      } else {
+        const double phi_w = ev.wall >= 1 && ev.wall <= 6 ? s.face_work_function[static_cast<std::size_t>(ev.wall)]
+                                                          : s.wall_work_function;
+        const ChargingPair pair{s.acceleration * s.eta * vacuum_permittivity / s.z_pw,
+                                s.xi_pw * s.z_pw * coulomb_constant, phi_i - phi_w};
+        const double dq = condenser_transfer(pair, pi * r[i] * grown, q[i], r[i], 0.0, 0.0, true);  // seed eq. 6
+        q[i] -= dq;
+        const double point[3] = {x[0][i] + r[i] * ev.normal[0], x[1][i] + r[i] * ev.normal[1],
+                                 x[2][i] + r[i] * ev.normal[2]};
+        if (tfx_wall_charge_add(ctx, ev.wall, point, dq) != TFX_OK) lost_to_unknown_walls_ += dq;
+        limit(q[i], r[i]);
+      }
+    }
+  }
+
+  std::vector<double> checkpoint() const override { return {discharged_, lost_to_unknown_walls_}; }
+  bool restore(tfx_context* ctx, std::span<const double> state) override {
+    if (state.empty()) return true;  // written before tribocharging was on: nothing discharged yet
+    if (state.size() != 2) {
+      tfx_fail(ctx, "the restart file's tribocharging state has an unexpected size (another TriboFIX version?)");
+      return false;
+    }
+    discharged_ = state[0];
+    lost_to_unknown_walls_ = state[1];
+    return true;
+  }
+
+ private:
+  // Gas breakdown (optional): the surface field q/(4 pi eps0 r^2) is held at the limit; what is
+  // cut off goes to the gas and is counted.
+  void limit(double& q, double r) {
+    if (settings_.breakdown_field <= 0.0) return;
+    const double q_max = 4.0 * pi * vacuum_permittivity * r * r * settings_.breakdown_field;
+    const double clipped = std::clamp(q, -q_max, q_max);
+    discharged_ += q - clipped;
+    q = clipped;
+  }
+  void publish(tfx_context* ctx) {
+    publish_charge_monitors(ctx);
+    tfx_monitor_set(ctx, "charge_discharged_total", discharged_);
+  }
+
+  Settings settings_;
+  double discharged_ = 0.0;             // C, removed by the breakdown limit since the start
+  double lost_to_unknown_walls_ = 0.0;  // C, given to walls without charge cells (should stay 0)
+};
+
+bool selected(const tfx_context* ctx) { return logical_keyword(ctx, "DES_TRIBOCHARGING"); }
+
+std::unique_ptr<usr::Module> create(tfx_context* ctx) {
+  if (tfx_particle_add_column(ctx, kChargeColumn, 0.0) != TFX_OK) {
+    tfx_fail(ctx, "DES_TRIBOCHARGING needs DEM particles (SOLIDS_MODEL(1) = 'DEM')");
+    return nullptr;
+  }
+  declare_charge_monitors(ctx);
+  tfx_monitor_add(ctx, "charge_discharged_total");
+  return std::make_unique<TriboCharging>(read_settings(ctx));
+}
+
+void validate(tfx_context* ctx) {
+  char message[300];
+  const int phases = solids_phase_count(ctx);
+  for (int m = 1; m <= phases; ++m)
+    if (!real_keyword(ctx, "DES_TC_WORK_FUNCTION", m)) {
+      std::snprintf(message, sizeof message,
+                    "DES_TRIBOCHARGING = .T. needs the work function of solids phase %d: DES_TC_WORK_FUNCTION(%d), eV", m,
+                    m);
+      tfx_input_error(ctx, "DES_TC_WORK_FUNCTION", m, message);
+    }
+  bool every_face = true;
+  for (int f = 1; f <= 6; ++f) every_face = every_face && real_keyword(ctx, "DES_TC_FACE_WORK_FUNCTION", f).has_value();
+  if (!every_face && !real_keyword(ctx, "DES_TC_WALL_WORK_FUNCTION"))
+    tfx_input_error(ctx, "DES_TC_WALL_WORK_FUNCTION", 0,
+                    "DES_TRIBOCHARGING = .T. needs the walls' work function (eV): DES_TC_WALL_WORK_FUNCTION, or "
+                    "DES_TC_FACE_WORK_FUNCTION(1:6) for every box face");
+  std::string solids_model(32, '\0');
+  if (tfx_keyword_string(ctx, "SOLIDS_MODEL", 1, 0, 0, solids_model.data(), solids_model.size()) != TFX_OK ||
+      std::string(solids_model.c_str()) != "DEM")
+    tfx_input_error(ctx, "DES_TRIBOCHARGING", 0, "tribocharging needs DEM particles: set SOLIDS_MODEL(1) = 'DEM'");
+}
+
+}  // namespace
+
+const usr::ModuleEntry& tribocharging_module_entry() {
+  static const usr::ModuleEntry entry{
+      .name = "TRIBOCHARGING",
+      .doc = "Condenser-model charge transfer at contacts (seed eqs. 5-6), implicit and charge-conserving",
+      .keywords = tribocharging_keywords(),
+      .selected = selected,
+      .create = create,
+      .validate = validate,
+  };
+  return entry;
+}
+
+}  // namespace tribofix::electrostatics
