@@ -202,6 +202,14 @@ size_t tfx_pair_list_get(tfx_context* ctx, int handle, const uint32_t** offsets,
 int tfx_monitor_add(tfx_context* ctx, const char* name);                 /* TFX_OK or TFX_UNKNOWN */
 int tfx_monitor_set(tfx_context* ctx, const char* name, double value);   /* TFX_OK or TFX_UNKNOWN */
 
+/* ---- reference physics (tests, tutorials; far too slow for a production pair loop) ----
+ * The exact electrostatic force between two charged dielectric spheres by multipole
+ * re-expansion (physics.md §4; truncation doubled until |dF/F| < 1e-8). SI: radii m, charges C,
+ * relative permittivities (HUGE_VAL = conductor), centre distance h >= a1 + a2, m. Positive =
+ * repulsion. TFX_OK, or TFX_UNKNOWN for bad input; *converged = 0 if the series did not converge. */
+int tfx_exact_two_sphere_force(double a1, double a2, double q1, double q2, double k1, double k2, double h,
+                               double* force, int* converged);
+
 /* Hook signature. */
 typedef void (*tfx_hook_fn)(tfx_context* ctx);
 

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "electrostatics/exact/two_sphere.h"
 #include "model/input/validation.h"
 
 namespace {
@@ -231,6 +232,19 @@ size_t tfx_wall_charge_cells(const tfx_context* ctx, const double** centres_xyz,
 
 double tfx_wall_charge_total(const tfx_context* ctx) {
   return ctx && ctx->wall_charges ? ctx->wall_charges->total() : 0.0;
+}
+
+int tfx_exact_two_sphere_force(double a1, double a2, double q1, double q2, double k1, double k2, double h,
+                               double* force, int* converged) {
+  try {
+    const tribofix::electrostatics::exact::TwoSphereResult result =
+        tribofix::electrostatics::exact::two_sphere_force({a1, a2, q1, q2, k1, k2, h});
+    if (force) *force = result.force;
+    if (converged) *converged = result.converged ? 1 : 0;
+    return TFX_OK;
+  } catch (...) {
+    return TFX_UNKNOWN;
+  }
 }
 
 int tfx_monitor_add(tfx_context* ctx, const char* name) {

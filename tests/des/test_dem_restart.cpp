@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "cli/cli_support.h"
+#include "support/restart_arrays.h"
 
 namespace fs = std::filesystem;
+using tribofix::testing::particle_arrays;
 using tribofix::testing::run_tribofix;
 using tribofix::testing::TempDir;
 
@@ -32,46 +34,6 @@ E_YOUNG(1) = 1.0E6  V_POISSON(1) = 0.3  EW_YOUNG = 1.0E6  VW_POISSON = 0.3
 DES_EN_INPUT(1) = 0.7  DES_EN_WALL_INPUT(1) = 0.7  DES_ET_INPUT(1) = 0.8  DES_ET_WALL_INPUT(1) = 0.8
 MEW = 0.3  MEW_W = 0.3  MEW_R = 0.02  MEW_RW = 0.02
 )";
-
-// Every dataset under /particles, by path, as raw bytes.
-void collect(hid_t group, const std::string& path, std::vector<std::pair<std::string, std::vector<char>>>& out) {
-  hsize_t count = 0;
-  H5Gget_num_objs(group, &count);
-  for (hsize_t k = 0; k < count; ++k) {
-    char name[256];
-    H5Gget_objname_by_idx(group, k, name, sizeof name);
-    const std::string child = path + "/" + name;
-    if (H5Gget_objtype_by_idx(group, k) == H5G_GROUP) {
-      const hid_t sub = H5Gopen2(group, name, H5P_DEFAULT);
-      collect(sub, child, out);
-      H5Gclose(sub);
-    } else {
-      const hid_t set = H5Dopen2(group, name, H5P_DEFAULT);
-      const hid_t type = H5Dget_type(set);
-      const hid_t space = H5Dget_space(set);
-      const auto bytes = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)) * H5Tget_size(type);
-      std::vector<char> data(bytes);
-      if (bytes) H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-      out.emplace_back(child, std::move(data));
-      H5Sclose(space);
-      H5Tclose(type);
-      H5Dclose(set);
-    }
-  }
-}
-
-std::vector<std::pair<std::string, std::vector<char>>> particle_arrays(const fs::path& restart) {
-  std::vector<std::pair<std::string, std::vector<char>>> out;
-  const hid_t file = H5Fopen(restart.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  EXPECT_GE(file, 0) << restart;
-  if (file < 0) return out;
-  const hid_t group = H5Gopen2(file, "particles", H5P_DEFAULT);
-  collect(group, "/particles", out);
-  H5Gclose(group);
-  H5Fclose(file);
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 }  // namespace
 

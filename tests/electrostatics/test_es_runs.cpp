@@ -1,0 +1,108 @@
+// The electrostatics modules in real runs of the executable: a settling bed that charges against
+// the walls with every force model on, its monitor columns, and a continued run that is
+// bit-identical to the uninterrupted one (charges, held forces, wall charge, module state).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/cli_support.h"
+#include "support/restart_arrays.h"
+
+namespace fs = std::filesystem;
+using tribofix::testing::particle_arrays;
+using tribofix::testing::run_tribofix;
+using tribofix::testing::TempDir;
+
+namespace {
+
+const char* const kCase = R"(RUN_NAME = 'BED'
+RUN_TYPE = 'NEW'
+TIME = 0.0  DT = 2.0E-3
+X_MIN = 0.0  X_MAX = 0.01  Y_MIN = 0.0  Y_MAX = 0.03  Z_MIN = 0.0  Z_MAX = 0.01
+IMAX = 5  JMAX = 15  KMAX = 5
+RO_G0 = 0.0
+MMAX = 1  SOLIDS_MODEL(1) = 'DEM'  D_P0(1) = 1.0E-3  RO_S0(1) = 1000.0
+GENER_PART_CONFIG = .T.
+IC_X_W(1) = 0.0  IC_X_E(1) = 0.01  IC_Y_S(1) = 0.001  IC_Y_N(1) = 0.012  IC_Z_B(1) = 0.0  IC_Z_T(1) = 0.01
+IC_EP_G(1) = 0.75  IC_EP_S(1,1) = 0.25  IC_DES_RAND(1,1) = 0.5
+DES_COLL_MODEL = 'HERTZIAN'
+E_YOUNG(1) = 1.0E6  V_POISSON(1) = 0.3  EW_YOUNG = 1.0E6  VW_POISSON = 0.3
+DES_EN_INPUT(1) = 0.7  DES_EN_WALL_INPUT(1) = 0.7  DES_ET_INPUT(1) = 0.8  DES_ET_WALL_INPUT(1) = 0.8
+MEW = 0.3  MEW_W = 0.3
+DES_TRIBOCHARGING = .T.
+DES_TC_WORK_FUNCTION(1) = 5.1  DES_TC_WALL_WORK_FUNCTION = 4.3  DES_TC_ACCELERATION = 100.0
+DES_ES_MODEL = 'DIPOLE_LR'  DES_ES_DIELECTRIC(1) = 2.25  DES_ES_WALL = 'INSULATING'  DES_ES_WALL_DIELECTRIC = 3.5
+DES_ES_LR_INTERVAL = 7  DES_ES_INTERVAL = 2  DES_ES_LR_EXCLUDE_SR = .T.
+)";
+
+// Column `name` of the last row of a monitor CSV.
+double last_value(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  std::vector<std::string> names, values;
+  std::string cell;
+  for (std::istringstream h(header); std::getline(h, cell, ',');) names.push_back(cell);
+  for (std::istringstream v(last); std::getline(v, cell, ',');) values.push_back(cell);
+  for (std::size_t k = 0; k < names.size() && k < values.size(); ++k)
+    if (names[k] == name) return std::stod(values[k]);
+  ADD_FAILURE() << "no monitor column " << name;
+  return std::nan("");
+}
+
+TEST(EsRuns, ChargingBedWithDipoleLongRangeContinuesBitIdentically) {
+  const TempDir whole("es_restart_whole"), split("es_restart_split");
+  whole.write("mfix.dat", std::string(kCase) + "TSTOP = 0.04\nRES_DT = 0.02\n");
+  split.write("mfix.dat", std::string(kCase) + "TSTOP = 0.02\n");
+  for (const auto* dir : {&whole, &split}) {
+    const auto r = run_tribofix(dir->path(), {"-l", "WARNING"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const auto more = run_tribofix(split.path(), {"RUN_TYPE=RESTART_1", "TSTOP=0.04", "-l", "WARNING"});
+  ASSERT_EQ(more.exit_code, 0) << more.err;
+  for (const char* group : {"particles", "modules"}) {
+    const auto a = particle_arrays(whole.path() / "BED_RES.h5", group);
+    const auto b = particle_arrays(split.path() / "BED_RES.h5", group);
+    ASSERT_FALSE(a.empty()) << group;
+    ASSERT_EQ(a.size(), b.size()) << group;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].first, b[k].first);
+      EXPECT_TRUE(a[k].second == b[k].second) << a[k].first << " differs";
+    }
+  }
+  const std::string monitor = tribofix::testing::read_file(whole.path() / "BED_monitor.csv");
+  EXPECT_EQ(monitor, tribofix::testing::read_file(split.path() / "BED_monitor.csv"));
+  // The particles charged negative against the lower-work-function walls, the walls positive,
+  // and nothing was lost: particle + wall charge = 0 to round-off.
+  const double particles = last_value(monitor, "charge_particles_total");
+  const double wall = last_value(monitor, "charge_wall_total");
+  EXPECT_LT(particles, 0.0);
+  EXPECT_NEAR(particles + wall, 0.0, 1e-12 * std::fabs(particles));
+  EXPECT_GT(last_value(monitor, "fes_over_weight_mean"), 0.0);
+  EXPECT_GT(last_value(monitor, "fes_lr_mean"), 0.0);
+  EXPECT_GT(last_value(monitor, "fes_sr_mean"), 0.0);
+}
+
+TEST(EsRuns, NoneSelectedAddsNoColumnsAndNoMonitors) {
+  const TempDir dir("es_none");
+  std::string plain(kCase);
+  plain = plain.substr(0, plain.find("DES_TRIBOCHARGING"));
+  dir.write("mfix.dat", plain + "TSTOP = 0.004\n");
+  const auto r = run_tribofix(dir.path(), {"-l", "WARNING"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string monitor = tribofix::testing::read_file(dir.path() / "BED_monitor.csv");
+  EXPECT_EQ(monitor.find("charge"), std::string::npos);
+  for (const auto& [name, bytes] : particle_arrays(dir.path() / "BED_RES.h5"))
+    if (name.rfind("/particles/real/", 0) == 0) {
+      EXPECT_EQ(name.find("charge"), std::string::npos) << name;
+    }
+}
+
+}  // namespace
