@@ -275,6 +275,51 @@ TEST(UsrRun, FortranPluginHooksSeeTheRunAndSecondRunRebuildsNothing) {
   run_probe_case("fortran_plugin");
 }
 
+// A case plugin's tfx_usr_contact_des sees each bounce as BEGIN, ONGOING..., END on the floor
+// (wall 3, y-: MFIX's default gravity is along -y), with max_overlap growing as the overlap does.
+void run_contact_case(const std::string& plugin_folder) {
+  TempDir dir;
+  copy_files(kSourceDir / "tests" / "usr" / plugin_folder, dir.path());
+  const Ran ran = run_tribofix(dir.path());
+  ASSERT_EQ(ran.status, 0) << ran.output << read_text(dir.path() / "usr_build.log");
+  std::istringstream in(read_text(dir.path() / "contacts.txt"));
+  int kind = 0, wall = 0;
+  long long i_id = 0, j_id = 0;
+  double overlap = 0, max_overlap = 0, previous = 0;
+  int bounces = 0, state = TFX_CONTACT_END;
+  double running_max = 0.0;
+  while (in >> kind >> wall >> i_id >> j_id >> overlap >> max_overlap >> previous) {
+    EXPECT_EQ(wall, 3);
+    EXPECT_EQ(i_id, 1);
+    EXPECT_EQ(j_id, -3);
+    if (kind == TFX_CONTACT_BEGIN) {
+      EXPECT_EQ(state, TFX_CONTACT_END) << "a contact began twice";
+      EXPECT_EQ(previous, 0.0);
+      running_max = 0.0;
+    } else {
+      EXPECT_NE(state, TFX_CONTACT_END) << "an event outside a contact";
+      EXPECT_EQ(previous, running_max);
+    }
+    if (kind == TFX_CONTACT_END) {
+      ++bounces;
+      EXPECT_EQ(max_overlap, running_max);
+    } else {
+      EXPECT_GT(overlap, 0.0);
+      running_max = std::max(running_max, overlap);
+      EXPECT_EQ(max_overlap, running_max);
+    }
+    state = kind;
+  }
+  EXPECT_GE(bounces, 3) << read_text(dir.path() / "contacts.txt");
+}
+
+TEST(UsrRun, CppPluginReceivesContactEvents) { run_contact_case("contact_plugin"); }
+
+TEST(UsrRun, FortranPluginReceivesContactEvents) {
+  if (!kFortran) GTEST_SKIP() << "TriboFIX was configured without a Fortran compiler";
+  run_contact_case("contact_plugin_fortran");
+}
+
 TEST(UsrRun, CompileErrorStopsTheRunAndNamesTheSource) {
   TempDir dir;
   fs::copy_file(kSourceDir / "tests" / "usr" / "cpp_plugin" / "mfix.dat", dir.path() / "mfix.dat");
