@@ -8,3 +8,4 @@ endif()
 
 add_subdirectory(dem_throughput)
 add_subdirectory(es_pair_cost)
+add_subdirectory(es_throughput)

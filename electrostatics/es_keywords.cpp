@@ -23,9 +23,14 @@ const tfx_keyword_spec kForceTable[] = {
      .range = "", .allowed = "CUTOFF|ALL", .category = kEs,
      .doc = "Pairs of the short-range force: within DES_ES_CUTOFF, or ALL pairs (O(N^2), for validation)",
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
-    {.name = "DES_ES_INTERVAL", .type = TFX_KW_INTEGER, .shape = "", .unit = "", .default_value = "1",
+    {.name = "DES_ES_INTERVAL", .type = TFX_KW_INTEGER, .shape = "", .unit = "", .default_value = "100",
      .range = "[1,1000000]", .allowed = "", .category = kEs,
-     .doc = "DEM substeps between evaluations of the short-range electrostatic forces (held in between)",
+     .doc = "Most DEM substeps between evaluations of the electrostatic forces (held in between); 1 = every substep",
+     .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
+    {.name = "DES_ES_REFRESH_DISPLACEMENT", .type = TFX_KW_REAL, .shape = "", .unit = "1", .default_value = "0.02",
+     .range = "(0,100]", .allowed = "", .category = kEs,
+     .doc = "The forces are evaluated again as soon as a particle moved this fraction of the smallest diameter "
+            "since the last evaluation (bench/es_throughput: 0.02 keeps the RMS error of holding below 1 %)",
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DES_ES_DIELECTRIC", .type = TFX_KW_REAL, .shape = "1:10", .unit = "1", .default_value = nullptr,
      .range = "[1,)", .allowed = "", .category = kEs,
@@ -45,9 +50,15 @@ const tfx_keyword_spec kForceTable[] = {
      .doc = "DIPOLE_LR: cells farther than this from the reference cell are left out of the far field (seed eq. 10); "
             "undefined = all cells",
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
-    {.name = "DES_ES_LR_INTERVAL", .type = TFX_KW_INTEGER, .shape = "", .unit = "", .default_value = "100",
+    {.name = "DES_ES_LR_INTERVAL", .type = TFX_KW_INTEGER, .shape = "", .unit = "", .default_value = "1000",
      .range = "[1,100000000]", .allowed = "", .category = kEs,
-     .doc = "DIPOLE_LR: DEM substeps between refreshes of the cell charges and far field (held in between)",
+     .doc = "DIPOLE_LR: most DEM substeps between refreshes of the cell charges and fields (the field is applied to "
+            "the particles at every force evaluation)",
+     .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
+    {.name = "DES_ES_LR_REFRESH_DISPLACEMENT", .type = TFX_KW_REAL, .shape = "", .unit = "1", .default_value = "0.05",
+     .range = "(0,100]", .allowed = "", .category = kEs,
+     .doc = "DIPOLE_LR: the cell field is refreshed as soon as a particle moved this fraction of the smallest cell "
+            "width since the last refresh",
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DES_ES_LR_PLACEMENT", .type = TFX_KW_STRING, .shape = "", .unit = "", .default_value = "'CENTRE'",
      .range = "", .allowed = "CENTRE|CENTROID", .category = kEs,
@@ -58,6 +69,12 @@ const tfx_keyword_spec kForceTable[] = {
      .range = "", .allowed = "", .category = kEs,
      .doc = "DIPOLE_LR: remove from the far field the pairs the short-range force already counts (as published: "
             "not removed)",
+     .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
+    {.name = "DES_ES_LR_INTERPOLATE", .type = TFX_KW_LOGICAL, .shape = "", .unit = "", .default_value = ".TRUE.",
+     .range = "", .allowed = "", .category = kEs,
+     .doc = "DIPOLE_LR: charges shared among the 8 nearest cell centres and the field read back with the same "
+            "trilinear weights (P3M assignment: smooth, no self-force); .F. = as published, each particle in its own "
+            "cell (bench/es_throughput: 9 % force error from cell jumps)",
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DES_CHARGE_INIT", .type = TFX_KW_REAL, .shape = "1:10", .unit = "C", .default_value = "0.0",
      .range = "", .allowed = "", .category = kEs,

@@ -30,9 +30,12 @@ struct Settings {
   WallImage wall = WallImage::None;
   double wall_dielectric = 1.0;
   double lr_cutoff = 0.0;     // m, 0 = all cells
-  long lr_interval = 100;
+  long lr_interval = 1000;
+  double refresh_displacement = 0.02;     // of the smallest diameter
+  double lr_refresh_displacement = 0.05;  // of the smallest cell width
   bool lr_centroid = false;
   bool lr_exclude_sr = false;
+  bool lr_interpolate = false;
   std::array<int, 3> cells{1, 1, 1};
 };
 
@@ -42,16 +45,19 @@ Settings read_settings(const tfx_context* ctx) {
   s.model = model == "DIPOLE" ? Model::Dipole : model == "DIPOLE_LR" ? Model::DipoleLongRange : Model::Coulomb;
   s.cutoff = real_keyword(ctx, "DES_ES_CUTOFF").value_or(3.0);
   s.all_pairs = string_keyword(ctx, "DES_ES_PAIRS") == "ALL";
-  s.interval = integer_keyword(ctx, "DES_ES_INTERVAL", 1);
+  s.interval = integer_keyword(ctx, "DES_ES_INTERVAL", 100);
+  s.refresh_displacement = real_keyword(ctx, "DES_ES_REFRESH_DISPLACEMENT").value_or(0.02);
+  s.lr_refresh_displacement = real_keyword(ctx, "DES_ES_LR_REFRESH_DISPLACEMENT").value_or(0.05);
   for (int m = 1; m <= kMaxPhases; ++m)
     s.dielectric[static_cast<std::size_t>(m)] = real_keyword(ctx, "DES_ES_DIELECTRIC", m).value_or(1.0);
   const std::string wall = string_keyword(ctx, "DES_ES_WALL");
   s.wall = wall == "CONDUCTING" ? WallImage::Conducting : wall == "INSULATING" ? WallImage::Insulating : WallImage::None;
   s.wall_dielectric = real_keyword(ctx, "DES_ES_WALL_DIELECTRIC").value_or(1.0);
   s.lr_cutoff = real_keyword(ctx, "DES_ES_LR_CUTOFF").value_or(0.0);
-  s.lr_interval = integer_keyword(ctx, "DES_ES_LR_INTERVAL", 100);
+  s.lr_interval = integer_keyword(ctx, "DES_ES_LR_INTERVAL", 1000);
   s.lr_centroid = string_keyword(ctx, "DES_ES_LR_PLACEMENT") == "CENTROID";
   s.lr_exclude_sr = logical_keyword(ctx, "DES_ES_LR_EXCLUDE_SR");
+  s.lr_interpolate = logical_keyword(ctx, "DES_ES_LR_INTERPOLATE");
   const char* names[3] = {"IMAX", "JMAX", "KMAX"};
   for (std::size_t a = 0; a < 3; ++a) s.cells[a] = static_cast<int>(std::max(1L, integer_keyword(ctx, names[a], 1)));
   if (logical_keyword(ctx, "NO_K")) s.cells[2] = 1;
@@ -60,6 +66,10 @@ Settings read_settings(const tfx_context* ctx) {
 
 const char* const kShortRangeColumns[3] = {"es_sr_fx", "es_sr_fy", "es_sr_fz"};
 const char* const kLongRangeColumns[3] = {"es_lr_fx", "es_lr_fy", "es_lr_fz"};
+// Positions at the last force evaluation and at the last far-field refresh (the displacement
+// tests); columns, so that they follow re-sorting and restarts.
+const char* const kEvaluatedAtColumns[3] = {"es_eval_x", "es_eval_y", "es_eval_z"};
+const char* const kRefreshedAtColumns[3] = {"es_lr_eval_x", "es_lr_eval_y", "es_lr_eval_z"};
 
 // Column pointers of one hook call (fetched again every call: a neighbour rebuild may re-sort).
 struct View {
@@ -104,8 +114,13 @@ class ElectrostaticForces final : public usr::Module {
   void usr0(tfx_context* ctx) override {
     initialize_charges(ctx);
     const View v = view_of(ctx);
-    double r_max = 0.0;
-    for (std::size_t i = 0; i < v.n; ++i) r_max = std::max(r_max, v.r[i]);
+    double r_max = 0.0, r_min = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < v.n; ++i) {
+      r_max = std::max(r_max, v.r[i]);
+      r_min = std::min(r_min, v.r[i]);
+    }
+    const double moved = s_.refresh_displacement * 2.0 * r_min;
+    evaluate_beyond2_ = v.n > 0 ? moved * moved : 0.0;
     if (!s_.all_pairs && v.n > 0) {
       // Every pair with h < cutoff (r_i + r_j) has a gap below (cutoff - 1) 2 r_max.
       pair_list_ = tfx_pair_list_open(ctx, (s_.cutoff - 1.0) * 2.0 * r_max);
@@ -115,7 +130,16 @@ class ElectrostaticForces final : public usr::Module {
       CellField::Grid grid;
       tfx_domain_box(ctx, grid.lo.data(), grid.hi.data());
       grid.cells = s_.cells;
-      field_.configure(grid, s_.lr_cutoff, s_.lr_centroid);
+      double width = std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a < 3; ++a) width = std::min(width, (grid.hi[a] - grid.lo[a]) / grid.cells[a]);
+      const double lr_moved = s_.lr_refresh_displacement * width;
+      refresh_beyond2_ = lr_moved * lr_moved;
+      field_.configure(grid, s_.lr_cutoff, s_.lr_centroid, s_.lr_interpolate);
+      if (!restored_field_.empty() && !field_.restore_state(restored_field_)) {
+        tfx_fail(ctx, "DIPOLE_LR: the cell field in the restart file does not fit this grid (IMAX/JMAX/KMAX changed?)");
+        return;
+      }
+      if (tfx_restarted(ctx) && restored_field_.empty()) lr_done_ = false;  // another model before: refresh
     }
     publish(ctx);
   }
@@ -123,10 +147,27 @@ class ElectrostaticForces final : public usr::Module {
   void usr1_des(tfx_context* ctx) override {
     View v = view_of(ctx);
     if (!v.ok()) return;
-    if (substep_ % s_.interval == 0) short_range(ctx, v);
     const bool far = s_.model == Model::DipoleLongRange;
-    if (far && substep_ % s_.lr_interval == 0) long_range(ctx, v);
-    ++substep_;
+    // The far field's cell charges and fields first, so that the evaluation in the same substep
+    // applies the new field. Each is redone after its interval or as soon as a particle moved
+    // its displacement limit, whichever comes first.
+    bool refreshed = false;
+    if (far && (!lr_done_ || since_refresh_ >= s_.lr_interval || moved_beyond(tfx_particle_column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_))) {
+      refresh_cell_field(ctx, v);
+      remember_positions(ctx, kRefreshedAtColumns, v);
+      lr_done_ = true;
+      since_refresh_ = 0;
+      refreshed = true;
+    }
+    if (!sr_done_ || refreshed || since_evaluation_ >= s_.interval ||
+        moved_beyond(tfx_particle_column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_)) {
+      evaluate(ctx, v);
+      remember_positions(ctx, kEvaluatedAtColumns, v);
+      sr_done_ = true;
+      since_evaluation_ = 0;
+    }
+    ++since_evaluation_;
+    ++since_refresh_;
     for (std::size_t a = 0; a < 3; ++a) {
       double* f = v.f[a];
       const double* sr = v.sr[a];
@@ -140,56 +181,150 @@ class ElectrostaticForces final : public usr::Module {
 
   void usr3_des(tfx_context* ctx) override { publish(ctx); }
 
-  std::vector<double> checkpoint() const override { return {static_cast<double>(substep_)}; }
+  // The substep clock (same refresh phase after a restart) and, for DIPOLE_LR, the cell field
+  // of the last refresh, which is applied until the next one.
+  std::vector<double> checkpoint() const override {
+    std::vector<double> state{static_cast<double>(since_evaluation_), static_cast<double>(since_refresh_),
+                              sr_done_ ? 1.0 : 0.0, lr_done_ ? 1.0 : 0.0};
+    if (s_.model == Model::DipoleLongRange) field_.append_state(state);
+    return state;
+  }
   bool restore(tfx_context* ctx, std::span<const double> state) override {
-    if (state.size() != 1) {
-      if (state.empty()) return true;  // the previous run had no electrostatic forces: start the clock
+    if (state.empty()) return true;  // the previous run had no electrostatic forces: start afresh
+    if (state.size() < 4) {
       tfx_fail(ctx, "the restart file's electrostatic force state has an unexpected size (another TriboFIX version?)");
       return false;
     }
-    substep_ = static_cast<long>(state[0]);
+    since_evaluation_ = static_cast<long>(state[0]);
+    since_refresh_ = static_cast<long>(state[1]);
+    sr_done_ = state[2] != 0.0;
+    lr_done_ = state[3] != 0.0;
+    restored_field_.assign(state.begin() + 4, state.end());
     return true;
   }
 
  private:
-  double pair_force(const View& v, std::size_t i, std::size_t j, double h) const {
-    if (s_.model == Model::Coulomb) return coulomb_pair_force(v.q[i], v.q[j], h);
-    return effective_dipole_pair_force(v.q[i], v.q[j], v.r[i], v.r[j], dielectric(v, i), dielectric(v, j), h);  // seed eq. 8
+  struct ColumnSet {
+    double* c[3];
+  };
+  static ColumnSet tfx_particle_column_set(tfx_context* ctx, const char* const names[3]) {
+    return {{tfx_particle_column(ctx, names[0]), tfx_particle_column(ctx, names[1]), tfx_particle_column(ctx, names[2])}};
+  }
+  // Whether any particle moved more than sqrt(beyond2) since the positions in `at`.
+  static bool moved_beyond(const ColumnSet& at, const View& v, double beyond2) {
+    if (!at.c[0] || !at.c[1] || !at.c[2]) return true;
+    for (std::size_t i = 0; i < v.n; ++i) {
+      const double dx = v.x[0][i] - at.c[0][i], dy = v.x[1][i] - at.c[1][i], dz = v.x[2][i] - at.c[2][i];
+      if (dx * dx + dy * dy + dz * dz > beyond2) return true;
+    }
+    return false;
+  }
+  static void remember_positions(tfx_context* ctx, const char* const names[3], const View& v) {
+    const ColumnSet at = tfx_particle_column_set(ctx, names);
+    for (std::size_t a = 0; a < 3; ++a)
+      if (at.c[a]) std::copy_n(v.x[a], v.n, at.c[a]);
+  }
+
+  // Per-particle constant of the pair kernel: alpha_i = (k_i - 1)/3 r_i^3 (seed eq. 7's
+  // polarisability), so that beta_i = alpha_i / h^3.
+  void prepare_particles(const View& v) {
+    alpha_.resize(v.n);
+    for (std::size_t i = 0; i < v.n; ++i) alpha_[i] = (dielectric(v, i) - 1.0) / 3.0 * v.r[i] * v.r[i] * v.r[i];
   }
   double dielectric(const View& v, std::size_t i) const {
     return s_.dielectric[static_cast<std::size_t>(std::clamp<int64_t>(v.phase[i], 1, kMaxPhases))];
   }
 
-  // Adds the pair force to both particles' short-range columns; returns false beyond the cut-off.
-  void add_pair(View& v, std::size_t i, std::size_t j) {
-    if (v.q[i] == 0.0 && v.q[j] == 0.0) return;  // neutral pairs feel nothing in either model
-    const double d[3] = {v.x[0][j] - v.x[0][i], v.x[1][j] - v.x[1][i], v.x[2][j] - v.x[2][i]};
-    const double h2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const double reach = s_.cutoff * (v.r[i] + v.r[j]);
-    if (!s_.all_pairs && h2 >= reach * reach) return;
-    if (!(h2 > 0.0)) return;  // coincident centres: no direction (the DEM stops such a run)
-    const double h = std::sqrt(h2);
-    const double along = pair_force(v, i, j, h) / h;  // > 0: repulsion, pushes i away from j
-    for (std::size_t a = 0; a < 3; ++a) {
-      v.sr[a][i] -= along * d[a];
-      v.sr[a][j] += along * d[a];
-    }
-  }
-
-  void short_range(tfx_context* ctx, View& v) {
+  // Short-range pair forces (+ wall images) into the es_sr columns, and for DIPOLE_LR the far
+  // field applied at the particles' current positions into es_lr.
+  void evaluate(tfx_context* ctx, View& v) {
     for (std::size_t a = 0; a < 3; ++a) std::fill_n(v.sr[a], v.n, 0.0);
+    prepare_particles(v);
+    const bool far = s_.model == Model::DipoleLongRange;
+    const bool correct = far && s_.lr_exclude_sr;
+    if (far) {
+      cell_.resize(v.n);
+      for (std::size_t i = 0; i < v.n; ++i) {
+        const double xi[3] = {v.x[0][i], v.x[1][i], v.x[2][i]};
+        cell_[i] = field_.cell_of(xi);
+        double e[3];
+        field_.field_at(xi, s_.lr_interpolate, e);
+        for (std::size_t a = 0; a < 3; ++a) v.lr[a][i] = v.q[i] * e[a];  // seed eq. 11 (F = q E)
+      }
+    }
     if (s_.all_pairs) {
-      for (std::size_t i = 0; i < v.n; ++i)
-        for (std::size_t j = i + 1; j < v.n; ++j) add_pair(v, i, j);
+      for (std::size_t i = 0; i < v.n; ++i) sweep_row(v, i, nullptr, i + 1, v.n, correct);
     } else if (pair_list_ >= 0) {
       const uint32_t* offsets = nullptr;
       const uint32_t* partners = nullptr;
       tfx_pair_list_get(ctx, pair_list_, &offsets, &partners);
-      if (!offsets) return;
-      for (std::size_t i = 0; i < v.n; ++i)
-        for (uint32_t slot = offsets[i]; slot < offsets[i + 1]; ++slot) add_pair(v, i, partners[slot]);
+      if (offsets)
+        for (std::size_t i = 0; i < v.n; ++i) sweep_row(v, i, partners, offsets[i], offsets[i + 1], correct);
     }
     if (s_.wall != WallImage::None) wall_images(ctx, v);
+  }
+
+  // Particle i against partners[first..last) (or the indices first..last when partners is null).
+  // The scalar force is > 0 for repulsion; i's share is summed in registers, j's written directly.
+  void sweep_row(View& v, std::size_t i, const uint32_t* partners, std::size_t first, std::size_t last, bool correct) {
+    const double xi = v.x[0][i], yi = v.x[1][i], zi = v.x[2][i], qi = v.q[i], ri = v.r[i], ai = alpha_[i];
+    const double cutoff = s_.cutoff;
+    const bool coulomb = s_.model == Model::Coulomb;
+    const bool all = s_.all_pairs;
+    double fx = 0.0, fy = 0.0, fz = 0.0;
+    double* srx = v.sr[0];
+    double* sry = v.sr[1];
+    double* srz = v.sr[2];
+    for (std::size_t slot = first; slot < last; ++slot) {
+      const std::size_t j = partners ? partners[slot] : slot;
+      const double qj = v.q[j];
+      if (qi == 0.0 && qj == 0.0) continue;  // neutral pairs feel nothing in either model
+      const double dx = v.x[0][j] - xi, dy = v.x[1][j] - yi, dz = v.x[2][j] - zi;
+      const double h2 = dx * dx + dy * dy + dz * dz;
+      const double contact = ri + v.r[j];
+      const double reach = cutoff * contact;
+      if (!all && h2 >= reach * reach) continue;
+      if (!(h2 > 0.0)) continue;  // coincident centres: no direction (the DEM stops such a run)
+      const double inv_h = 1.0 / std::sqrt(h2);
+      double force;
+      if (coulomb) {
+        force = coulomb_constant * qi * qj * inv_h * inv_h;
+      } else {
+        // Seed eq. 8 in the zero-charge-safe form (physics.md §2) with effective_dipole.h's guards:
+        // an overlap is evaluated at contact, y is clamped below the pole.
+        const double inv_e = h2 < contact * contact ? 1.0 / contact : inv_h;  // overlaps are rare: a branch, no divide
+        const double inv_e3 = inv_e * inv_e * inv_e;
+        const double bi = ai * inv_e3, bj = alpha_[j] * inv_e3;
+        const double y = std::min(bi * bj, effective_dipole_y_max);
+        const double den = 1.0 - 4.0 * y;
+        force = coulomb_constant * inv_e * inv_e *
+                (qi * qj * (1.0 + 6.0 * y + 8.0 * y * y) - 2.0 * (1.0 + 2.0 * y) * (bi * qj * qj + bj * qi * qi)) /
+                (den * den);
+      }
+      const double along = force * inv_h;
+      fx -= along * dx;
+      fy -= along * dy;
+      fz -= along * dz;
+      srx[j] += along * dx;
+      sry[j] += along * dy;
+      srz[j] += along * dz;
+      if (correct && cell_[i] != cell_[j]) remove_from_far_field(v, i, j);
+    }
+    srx[i] += fx;
+    sry[i] += fy;
+    srz[i] += fz;
+  }
+
+  // The pair (i, j) is counted by the short range: take out what the far field had of it, j's
+  // charge as part of its cell's monopole at i's cell and the reverse (physics.md §6 item 3).
+  void remove_from_far_field(View& v, std::size_t i, std::size_t j) {
+    double e_i[3], e_j[3];
+    field_.unit_field(cell_[i], cell_[j], e_i);
+    field_.unit_field(cell_[j], cell_[i], e_j);
+    for (std::size_t a = 0; a < 3; ++a) {
+      v.lr[a][i] -= v.q[i] * v.q[j] * e_i[a];
+      v.lr[a][j] -= v.q[j] * v.q[i] * e_j[a];
+    }
   }
 
   // Image forces of the walls within the cut-off: the mirror particle at distance 2s.
@@ -212,8 +347,8 @@ class ElectrostaticForces final : public usr::Module {
     }
   }
 
-  // Seed eqs. 9-11: cell charges, cell fields, q E on each particle.
-  void long_range(tfx_context* ctx, View& v) {
+  // Seed eqs. 9-10: the cell charges of particles and walls, and the field of the cells.
+  void refresh_cell_field(tfx_context* ctx, View& v) {
     field_.clear();
     for (std::size_t i = 0; i < v.n; ++i) {
       const double xi[3] = {v.x[0][i], v.x[1][i], v.x[2][i]};
@@ -225,59 +360,10 @@ class ElectrostaticForces final : public usr::Module {
     const std::size_t wall_cells = tfx_wall_charge_cells(ctx, &centres, &charges);
     for (std::size_t c = 0; c < wall_cells; ++c)
       if (charges[c] != 0.0) field_.add_charge(centres + 3 * c, charges[c]);
+    // Interpolation reads the neighbours of occupied cells, and particles may move into a cell
+    // empty at this refresh before the next: every cell's field.
+    if (s_.lr_interpolate) field_.mark_all_targets();
     field_.compute();
-    for (std::size_t i = 0; i < v.n; ++i) {
-      const double xi[3] = {v.x[0][i], v.x[1][i], v.x[2][i]};
-      const double* e = field_.field(field_.cell_of(xi));
-      for (std::size_t a = 0; a < 3; ++a) v.lr[a][i] = v.q[i] * e[a];  // seed eq. 11 (F = q E)
-    }
-    if (s_.lr_exclude_sr) remove_short_range_pairs(ctx, v);
-  }
-
-  // Pairs the short-range force counts are taken out of the far field (physics.md §6 item 3):
-  // j's charge entered the field at i's cell as part of its cell's monopole; that part goes.
-  void remove_short_range_pairs(tfx_context* ctx, View& v) {
-    const double cut2 = field_.cutoff() * field_.cutoff();
-    const auto remove = [&](std::size_t i, std::size_t j) {
-      const double reach = s_.cutoff * (v.r[i] + v.r[j]);
-      const double d[3] = {v.x[0][j] - v.x[0][i], v.x[1][j] - v.x[1][i], v.x[2][j] - v.x[2][i]};
-      if (!s_.all_pairs && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= reach * reach) return;
-      const double xi[3] = {v.x[0][i], v.x[1][i], v.x[2][i]};
-      const double xj[3] = {v.x[0][j], v.x[1][j], v.x[2][j]};
-      const std::size_t ci = field_.cell_of(xi), cj = field_.cell_of(xj);
-      if (ci == cj) return;  // own cell: never in the far field
-      const auto centre_i = field_.cell_centre(ci), centre_j = field_.cell_centre(cj);
-      double c2 = 0.0;
-      for (std::size_t a = 0; a < 3; ++a) c2 += (centre_i[a] - centre_j[a]) * (centre_i[a] - centre_j[a]);
-      if (c2 > cut2) return;
-      // The field of one cell at another, per unit charge, as the far field evaluated it.
-      const auto field_at = [&](std::size_t target, std::size_t source, double q_source, double out[3]) {
-        const auto xt = field_.cell_centre(target);
-        const auto xs = field_.source_position(source);
-        const double dd[3] = {xt[0] - xs[0], xt[1] - xs[1], xt[2] - xs[2]};
-        const double dist2 = dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2];
-        const double scale = dist2 > 0.0 ? coulomb_constant * q_source / (dist2 * std::sqrt(dist2)) : 0.0;
-        for (std::size_t a = 0; a < 3; ++a) out[a] = scale * dd[a];
-      };
-      double e_i[3], e_j[3];
-      field_at(ci, cj, v.q[j], e_i);
-      field_at(cj, ci, v.q[i], e_j);
-      for (std::size_t a = 0; a < 3; ++a) {
-        v.lr[a][i] -= v.q[i] * e_i[a];
-        v.lr[a][j] -= v.q[j] * e_j[a];
-      }
-    };
-    if (s_.all_pairs) {
-      for (std::size_t i = 0; i < v.n; ++i)
-        for (std::size_t j = i + 1; j < v.n; ++j) remove(i, j);
-      return;
-    }
-    const uint32_t* offsets = nullptr;
-    const uint32_t* partners = nullptr;
-    tfx_pair_list_get(ctx, pair_list_, &offsets, &partners);
-    if (!offsets) return;
-    for (std::size_t i = 0; i < v.n; ++i)
-      for (uint32_t slot = offsets[i]; slot < offsets[i + 1]; ++slot) remove(i, partners[slot]);
   }
 
   void publish(tfx_context* ctx) {
@@ -317,8 +403,14 @@ class ElectrostaticForces final : public usr::Module {
  private:
   Settings s_;
   int pair_list_ = -1;
-  long substep_ = 0;  // substeps since the start of the run (restart keeps it: same refresh phase)
+  // Refresh state (kept by the restart so that a continued run refreshes at the same substeps).
+  long since_evaluation_ = 0, since_refresh_ = 0;
+  bool sr_done_ = false, lr_done_ = false;
+  double evaluate_beyond2_ = 0.0, refresh_beyond2_ = 0.0;  // squared displacement limits, m^2
   CellField field_;
+  std::vector<double> restored_field_;
+  std::vector<double> alpha_;       // per particle, see prepare_particles
+  std::vector<std::size_t> cell_;   // per particle: its cell at the last evaluation (DIPOLE_LR)
 };
 
 bool selected(const tfx_context* ctx) {
@@ -330,8 +422,11 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
   const Settings settings = read_settings(ctx);
   bool ok = tfx_particle_add_column(ctx, kChargeColumn, 0.0) == TFX_OK;
   for (const char* column : kShortRangeColumns) ok = ok && tfx_particle_add_column(ctx, column, 0.0) == TFX_OK;
-  if (settings.model == Model::DipoleLongRange)
+  for (const char* column : kEvaluatedAtColumns) ok = ok && tfx_particle_add_column(ctx, column, 0.0) == TFX_OK;
+  if (settings.model == Model::DipoleLongRange) {
     for (const char* column : kLongRangeColumns) ok = ok && tfx_particle_add_column(ctx, column, 0.0) == TFX_OK;
+    for (const char* column : kRefreshedAtColumns) ok = ok && tfx_particle_add_column(ctx, column, 0.0) == TFX_OK;
+  }
   if (!ok) {
     tfx_fail(ctx, "DES_ES_MODEL needs DEM particles (SOLIDS_MODEL(1) = 'DEM')");
     return nullptr;

@@ -9,7 +9,8 @@
 
 namespace tribofix::electrostatics {
 
-void CellField::configure(const Grid& grid, double cutoff, bool centroid) {
+void CellField::configure(const Grid& grid, double cutoff, bool centroid, bool cloud_in_cell) {
+  cloud_in_cell_ = cloud_in_cell;
   grid_ = grid;
   for (std::size_t a = 0; a < 3; ++a) {
     grid_.cells[a] = std::max(1, grid_.cells[a]);
@@ -64,6 +65,21 @@ std::array<double, 3> CellField::cell_centre(std::size_t cell) const {
   return c;
 }
 
+void CellField::append_state(std::vector<double>& out) const {
+  for (const std::vector<double>* v : {&charge_, &moment_, &abs_charge_, &field_}) out.insert(out.end(), v->begin(), v->end());
+}
+
+bool CellField::restore_state(std::span<const double> state) {
+  if (state.size() != charge_.size() + moment_.size() + abs_charge_.size() + field_.size()) return false;
+  std::size_t at = 0;
+  for (std::vector<double>* v : {&charge_, &moment_, &abs_charge_, &field_}) {
+    std::copy(state.begin() + static_cast<std::ptrdiff_t>(at), state.begin() + static_cast<std::ptrdiff_t>(at + v->size()),
+              v->begin());
+    at += v->size();
+  }
+  return true;
+}
+
 void CellField::clear() {
   std::fill(charge_.begin(), charge_.end(), 0.0);
   std::fill(moment_.begin(), moment_.end(), 0.0);
@@ -72,6 +88,18 @@ void CellField::clear() {
 }
 
 void CellField::add_charge(const double x[3], double q) {
+  if (cloud_in_cell_) {
+    std::size_t cells[8];
+    double weights[8];
+    trilinear(x, cells, weights);
+    for (std::size_t k = 0; k < 8; ++k) {
+      if (weights[k] == 0.0) continue;
+      charge_[cells[k]] += weights[k] * q;
+      abs_charge_[cells[k]] += weights[k] * std::fabs(q);
+      for (std::size_t a = 0; a < 3; ++a) moment_[3 * cells[k] + a] += weights[k] * q * x[a];
+    }
+    return;
+  }
   const std::size_t c = cell_of(x);
   charge_[c] += q;  // seed eq. 9
   abs_charge_[c] += std::fabs(q);
@@ -85,6 +113,64 @@ std::array<double, 3> CellField::source_position(std::size_t cell) const {
   if (!centroid_ || !(std::fabs(charge_[cell]) > 1e-6 * abs_charge_[cell])) return centre;
   for (std::size_t a = 0; a < 3; ++a) centre[a] = moment_[3 * cell + a] / charge_[cell];
   return centre;
+}
+
+void CellField::trilinear(const double x[3], std::size_t cells[8], double weights[8]) const {
+  std::size_t lower[3];
+  double weight[3];
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double u = (x[a] - grid_.lo[a]) / width_[a] - 0.5;  // in cell-centre units
+    const double top = static_cast<double>(grid_.cells[a] - 1);
+    const double clamped = std::isfinite(u) ? std::clamp(u, 0.0, top) : 0.0;
+    const double base = std::min(std::floor(clamped), std::max(0.0, top - 1.0));
+    lower[a] = static_cast<std::size_t>(base);
+    weight[a] = grid_.cells[a] > 1 ? clamped - base : 0.0;
+  }
+  const std::size_t ni = static_cast<std::size_t>(grid_.cells[0]), nj = static_cast<std::size_t>(grid_.cells[1]);
+  for (std::size_t corner = 0; corner < 8; ++corner) {
+    std::size_t idx[3];
+    double w = 1.0;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const bool up = (corner >> a) & 1u;
+      idx[a] = lower[a] + (up && grid_.cells[a] > 1 ? 1 : 0);
+      w *= up ? weight[a] : 1.0 - weight[a];
+    }
+    cells[corner] = (idx[2] * nj + idx[1]) * ni + idx[0];
+    weights[corner] = w;
+  }
+}
+
+void CellField::field_at(const double x[3], bool interpolate, double out[3]) const {
+  if (!interpolate) {
+    const double* e = field(cell_of(x));
+    for (std::size_t a = 0; a < 3; ++a) out[a] = e[a];
+    return;
+  }
+  std::size_t cells[8];
+  double weights[8];
+  trilinear(x, cells, weights);
+  for (std::size_t a = 0; a < 3; ++a) out[a] = 0.0;
+  for (std::size_t c = 0; c < 8; ++c) {
+    if (weights[c] == 0.0) continue;
+    const double* e = field(cells[c]);
+    for (std::size_t a = 0; a < 3; ++a) out[a] += weights[c] * e[a];
+  }
+}
+
+void CellField::unit_field(std::size_t target, std::size_t source, double out[3]) const {
+  out[0] = out[1] = out[2] = 0.0;
+  if (target == source) return;
+  const auto xt = cell_centre(target);
+  const auto xc = cell_centre(source);
+  double c2 = 0.0;
+  for (std::size_t a = 0; a < 3; ++a) c2 += (xt[a] - xc[a]) * (xt[a] - xc[a]);
+  if (c2 > cutoff_ * cutoff_) return;
+  const auto xs = source_position(source);
+  const double d[3] = {xt[0] - xs[0], xt[1] - xs[1], xt[2] - xs[2]};
+  const double dist2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  if (!(dist2 > 0.0)) return;
+  const double scale = coulomb_constant / (dist2 * std::sqrt(dist2));
+  for (std::size_t a = 0; a < 3; ++a) out[a] = scale * d[a];
 }
 
 void CellField::compute() {

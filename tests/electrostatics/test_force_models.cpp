@@ -188,5 +188,36 @@ TEST(EsCellField, ErrorAgainstTheDirectSumShrinksWithCentroidsAndFinerCells) {
   EXPECT_LT(centroid, 0.2);
 }
 
+TEST(EsCellField, CloudInCellHasNoSelfForceAndIsContinuousAcrossCells) {
+  electrostatics::CellField field;
+  const electrostatics::CellField::Grid grid{{0, 0, 0}, {0.01, 0.01, 0.01}, {10, 10, 10}};
+  // A lone charge anywhere: its own field at its position vanishes (odd kernel, same weights).
+  for (const double x : {0.0031, 0.0047, 0.00052, 0.0099}) {
+    field.configure(grid, 0.0, false, true);
+    const double at[3] = {x, 0.0052, 0.0061};
+    field.add_charge(at, 1e-12);
+    field.mark_all_targets();
+    field.compute();
+    double e[3];
+    field.field_at(at, true, e);
+    for (double component : e) EXPECT_NEAR(component, 0.0, 1e-9 * kK * 1e-12 / 1e-6) << "x " << x;
+  }
+  // A probe moving through a cell boundary next to a fixed far charge: no jump.
+  field.configure(grid, 0.0, false, true);
+  const double source[3] = {0.0085, 0.0055, 0.0045};
+  field.add_charge(source, 1e-12);
+  field.mark_all_targets();
+  field.compute();
+  double before[3], after[3];
+  const double left[3] = {0.002 - 1e-9, 0.0055, 0.0045}, right[3] = {0.002 + 1e-9, 0.0055, 0.0045};
+  field.field_at(left, true, before);
+  field.field_at(right, true, after);
+  EXPECT_NEAR(before[0], after[0], 1e-6 * std::fabs(before[0]));
+  // The published own-cell field jumps there.
+  field.field_at(left, false, before);
+  field.field_at(right, false, after);
+  EXPECT_GT(std::fabs(before[0] - after[0]), 1e-3 * std::fabs(before[0]));
+}
+
 }  // namespace
 }  // namespace tribofix::testing::es
