@@ -42,7 +42,7 @@ if(NOT HDF5_IS_PARALLEL)
   message(FATAL_ERROR "HDF5 found at ${HDF5_INCLUDE_DIRS} is serial; TriboFIX needs parallel HDF5 "
                       "(apt-get install libhdf5-openmpi-dev).")
 endif()
-find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS nvecparallel sunlinsolpcg sunlinsolspgmr sunlinsolspbcgs)
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS nvecserial nvecparallel sunlinsolpcg sunlinsolspgmr sunlinsolspbcgs)
 find_package(METIS REQUIRED)
 if(TRIBOFIX_TESTS)
   find_package(GTest REQUIRED)
@@ -69,7 +69,7 @@ target_include_directories(tribofix_core PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(tribofix_core
   PUBLIC MPI::MPI_CXX HDF5::HDF5 ${CMAKE_DL_LIBS}
-         SUNDIALS::nvecparallel SUNDIALS::sunlinsolpcg SUNDIALS::sunlinsolspgmr SUNDIALS::sunlinsolspbcgs
+         SUNDIALS::nvecserial SUNDIALS::nvecparallel SUNDIALS::sunlinsolpcg SUNDIALS::sunlinsolspgmr SUNDIALS::sunlinsolspbcgs
          METIS::METIS
   PRIVATE tribofix_warnings)
 set_target_properties(tribofix_core PROPERTIES OUTPUT_NAME tribofix)

@@ -10,9 +10,9 @@ constexpr const char* kEs = "electrostatics";
 
 const tfx_keyword_spec kForceTable[] = {
     {.name = "DES_ES_MODEL", .type = TFX_KW_STRING, .shape = "", .unit = "", .default_value = "'NONE'",
-     .range = "", .allowed = "NONE|COULOMB|DIPOLE|DIPOLE_LR", .category = kEs,
+     .range = "", .allowed = "NONE|COULOMB|DIPOLE|DIPOLE_LR|DIPOLE_POISSON", .category = kEs,
      .doc = "Electrostatic force between charged particles: none, point-charge Coulomb, effective dipole (seed eq. 8), "
-            "effective dipole + long-range grid field (seed eqs. 9-11)",
+            "effective dipole + long-range cell field (seed eqs. 9-11), effective dipole + Poisson mesh far field (P3M split)",
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DES_ES_CUTOFF", .type = TFX_KW_REAL, .shape = "", .unit = "1", .default_value = "3.0",
      .range = "[1,1000]", .allowed = "", .category = kEs,
@@ -75,6 +75,14 @@ const tfx_keyword_spec kForceTable[] = {
      .doc = "DIPOLE_LR: charges shared among the 8 nearest cell centres and the field read back with the same "
             "trilinear weights (P3M assignment: smooth, no self-force); .F. = as published, each particle in its own "
             "cell (bench/es_throughput: 9 % force error from cell jumps)",
+     .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
+    {.name = "DES_ES_POISSON_REFINE", .type = TFX_KW_INTEGER, .shape = "", .unit = "", .default_value = "0",
+     .range = "[0,64]", .allowed = "", .category = kEs,
+     .doc = "DIPOLE_POISSON: mesh nodes per IMAX/JMAX/KMAX cell; 0 = a spacing of half the cloud width (from DES_ES_CUTOFF)",
+     .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
+    {.name = "DES_ES_POISSON_TOL", .type = TFX_KW_REAL, .shape = "", .unit = "1", .default_value = "1.0E-8",
+     .range = "(0,1)", .allowed = "", .category = kEs,
+     .doc = "DIPOLE_POISSON: relative residual at which SUNDIALS PCG stops",
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DES_CHARGE_INIT", .type = TFX_KW_REAL, .shape = "1:10", .unit = "C", .default_value = "0.0",
      .range = "", .allowed = "", .category = kEs,

@@ -12,11 +12,12 @@
 #include "electrostatics/es_keywords.h"
 #include "electrostatics/keyword_access.h"
 #include "electrostatics/long_range_field.h"
+#include "electrostatics/poisson_field.h"
 
 namespace tribofix::electrostatics {
 namespace {
 
-enum class Model { Coulomb, Dipole, DipoleLongRange };
+enum class Model { Coulomb, Dipole, DipoleLongRange, DipolePoisson };
 enum class WallImage { None, Conducting, Insulating };
 constexpr int kMaxPhases = 10;
 constexpr double kStandardGravity = 9.80665;  // for F/(m g) when the case has no gravity
@@ -36,13 +37,20 @@ struct Settings {
   bool lr_centroid = false;
   bool lr_exclude_sr = false;
   bool lr_interpolate = false;
+  long poisson_refine = 0;          // mesh nodes per grid cell; 0 = from the cloud width
+  double poisson_tolerance = 1e-8;
   std::array<int, 3> cells{1, 1, 1};
 };
 
 Settings read_settings(const tfx_context* ctx) {
   Settings s;
   const std::string model = string_keyword(ctx, "DES_ES_MODEL");
-  s.model = model == "DIPOLE" ? Model::Dipole : model == "DIPOLE_LR" ? Model::DipoleLongRange : Model::Coulomb;
+  s.model = model == "DIPOLE"           ? Model::Dipole
+            : model == "DIPOLE_LR"      ? Model::DipoleLongRange
+            : model == "DIPOLE_POISSON" ? Model::DipolePoisson
+                                        : Model::Coulomb;
+  s.poisson_refine = integer_keyword(ctx, "DES_ES_POISSON_REFINE", 0);
+  s.poisson_tolerance = real_keyword(ctx, "DES_ES_POISSON_TOL").value_or(1e-8);
   s.cutoff = real_keyword(ctx, "DES_ES_CUTOFF").value_or(3.0);
   s.all_pairs = string_keyword(ctx, "DES_ES_PAIRS") == "ALL";
   s.interval = integer_keyword(ctx, "DES_ES_INTERVAL", 100);
@@ -141,19 +149,21 @@ class ElectrostaticForces final : public usr::Module {
       }
       if (tfx_restarted(ctx) && restored_field_.empty()) lr_done_ = false;  // another model before: refresh
     }
+    if (s_.model == Model::DipolePoisson && !configure_poisson(ctx, r_max)) return;
     publish(ctx);
   }
 
   void usr1_des(tfx_context* ctx) override {
     View v = view_of(ctx);
     if (!v.ok()) return;
-    const bool far = s_.model == Model::DipoleLongRange;
+    const bool far = has_far_field();
     // The far field's cell charges and fields first, so that the evaluation in the same substep
     // applies the new field. Each is redone after its interval or as soon as a particle moved
     // its displacement limit, whichever comes first.
     bool refreshed = false;
     if (far && (!lr_done_ || since_refresh_ >= s_.lr_interval || moved_beyond(tfx_particle_column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_))) {
-      refresh_cell_field(ctx, v);
+      if (s_.model == Model::DipolePoisson) refresh_poisson(ctx, v);
+      else refresh_cell_field(ctx, v);
       remember_positions(ctx, kRefreshedAtColumns, v);
       lr_done_ = true;
       since_refresh_ = 0;
@@ -187,6 +197,7 @@ class ElectrostaticForces final : public usr::Module {
     std::vector<double> state{static_cast<double>(since_evaluation_), static_cast<double>(since_refresh_),
                               sr_done_ ? 1.0 : 0.0, lr_done_ ? 1.0 : 0.0};
     if (s_.model == Model::DipoleLongRange) field_.append_state(state);
+    if (s_.model == Model::DipolePoisson) poisson_.append_state(state);
     return state;
   }
   bool restore(tfx_context* ctx, std::span<const double> state) override {
@@ -271,6 +282,8 @@ class ElectrostaticForces final : public usr::Module {
     const double cutoff = s_.cutoff;
     const bool coulomb = s_.model == Model::Coulomb;
     const bool all = s_.all_pairs;
+    const bool split = s_.model == Model::DipolePoisson;
+    const double sigma = poisson_.sigma();
     double fx = 0.0, fy = 0.0, fz = 0.0;
     double* srx = v.sr[0];
     double* sry = v.sr[1];
@@ -301,6 +314,8 @@ class ElectrostaticForces final : public usr::Module {
                 (qi * qj * (1.0 + 6.0 * y + 8.0 * y * y) - 2.0 * (1.0 + 2.0 * y) * (bi * qj * qj + bj * qi * qi)) /
                 (den * den);
       }
+      // DIPOLE_POISSON: the mesh already gave the pair the force of two Gaussian clouds.
+      if (split) force -= cloud_pair_force(qi, qj, std::sqrt(h2), sigma);
       const double along = force * inv_h;
       fx -= along * dx;
       fy -= along * dy;
@@ -342,8 +357,82 @@ class ElectrostaticForces final : public usr::Module {
         if (s_.wall == WallImage::Insulating) f = point_image_wall_force(v.q[i], s, s_.wall_dielectric);
         else if (s_.model == Model::Coulomb) f = point_image_wall_force(v.q[i], s, conductor_permittivity);
         else f = effective_dipole_wall_force(v.q[i], v.r[i], dielectric(v, i), s);
+        // A grounded Poisson mesh carries the cloud's image already.
+        if (s_.model == Model::DipolePoisson && s_.wall == WallImage::Conducting)
+          f -= cloud_pair_force(v.q[i], -v.q[i], 2.0 * s, poisson_.sigma());
         v.sr[a][i] += f * wall.inward;
       }
+    }
+  }
+
+  bool has_far_field() const { return s_.model == Model::DipoleLongRange || s_.model == Model::DipolePoisson; }
+
+  // The cloud width from the short-range reach (erfc(h_c / 2 sigma) = 1e-3 at the cut-off
+  // h_c = DES_ES_CUTOFF x 2 r_max, so the mesh part left beyond it is 0.1 %) and a mesh with a
+  // node spacing at most sigma (or DES_ES_POISSON_REFINE nodes per IMAX/JMAX/KMAX cell).
+  bool configure_poisson(tfx_context* ctx, double r_max) {
+    PoissonField::Grid grid;
+    tfx_domain_box(ctx, grid.lo.data(), grid.hi.data());
+    const double sigma = s_.cutoff * 2.0 * r_max / (2.0 * 2.326);
+    // Two nodes per cloud width resolve the clouds to about 1 % (tests/electrostatics/test_poisson_field).
+    double spacing = std::numeric_limits<double>::infinity();
+    double nodes_total = 1.0;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double length = grid.hi[a] - grid.lo[a];
+      const double nodes = s_.poisson_refine > 0 ? static_cast<double>(s_.cells[a] * s_.poisson_refine)
+                                                 : std::ceil(2.0 * length / sigma);
+      grid.nodes[a] = static_cast<int>(std::clamp(nodes, 2.0, 1e5));
+      nodes_total *= grid.nodes[a];
+      spacing = std::min(spacing, length / grid.nodes[a]);
+    }
+    if (nodes_total > 3.0e7) {
+      tfx_fail(ctx, "DIPOLE_POISSON: the mesh would have more than 3e7 nodes (cloud width from DES_ES_CUTOFF and the "
+                    "particle size); set DES_ES_POISSON_REFINE for a coarser mesh");
+      return false;
+    }
+    poisson_.configure(grid, sigma,
+                       s_.wall == WallImage::Conducting ? PoissonField::Boundary::Grounded : PoissonField::Boundary::Open,
+                       s_.poisson_tolerance);
+    const double moved = s_.lr_refresh_displacement * spacing;
+    refresh_beyond2_ = moved * moved;
+    if (!restored_field_.empty() && !poisson_.restore_state(restored_field_.data(), restored_field_.size())) {
+      tfx_fail(ctx, "DIPOLE_POISSON: the mesh field in the restart file does not fit this case");
+      return false;
+    }
+    if (tfx_restarted(ctx) && restored_field_.empty()) lr_done_ = false;
+    char line[200];
+    std::snprintf(line, sizeof line, "DIPOLE_POISSON: mesh %d x %d x %d, cloud width %.3E m", grid.nodes[0], grid.nodes[1],
+                  grid.nodes[2], sigma);
+    tfx_log(ctx, 2, line);
+    return true;
+  }
+
+  // The mesh far field: every particle's and wall cell's charge as a Gaussian cloud, Poisson.
+  void refresh_poisson(tfx_context* ctx, View& v) {
+    poisson_.clear();
+    for (std::size_t i = 0; i < v.n; ++i) {
+      if (v.q[i] == 0.0) continue;
+      const double xi[3] = {v.x[0][i], v.x[1][i], v.x[2][i]};
+      poisson_.add_charge(xi, v.q[i]);
+    }
+    const double* centres = nullptr;
+    const double* charges = nullptr;
+    const std::size_t wall_cells = tfx_wall_charge_cells(ctx, &centres, &charges);
+    for (std::size_t c = 0; c < wall_cells; ++c)
+      if (charges[c] != 0.0) poisson_.add_charge(centres + 3 * c, charges[c]);
+    if (!poisson_.solve() && !warned_) {
+      tfx_log(ctx, 1, "DIPOLE_POISSON: PCG did not reach DES_ES_POISSON_TOL (the last iterate is used)");
+      warned_ = true;
+    }
+    // Each particle's cloud in the mesh field, held until the next refresh (the cloud average
+    // costs ~(6 sigma / h)^3 nodes: done once per refresh, not per evaluation).
+    for (std::size_t i = 0; i < v.n; ++i) {
+      double e[3] = {0.0, 0.0, 0.0};
+      if (v.q[i] != 0.0) {
+        const double xi[3] = {v.x[0][i], v.x[1][i], v.x[2][i]};
+        poisson_.cloud_field(xi, e);
+      }
+      for (std::size_t a = 0; a < 3; ++a) v.lr[a][i] = v.q[i] * e[a];
     }
   }
 
@@ -373,7 +462,7 @@ class ElectrostaticForces final : public usr::Module {
     tfx_gravity(ctx, g);
     double g_norm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     if (g_norm == 0.0) g_norm = kStandardGravity;
-    const bool far = s_.model == Model::DipoleLongRange && v.lr[0] && v.lr[1] && v.lr[2];
+    const bool far = has_far_field() && v.lr[0] && v.lr[1] && v.lr[2];
     double ratio = 0.0, ratio_max = 0.0, sr_sum = 0.0, lr_sum = 0.0;
     for (std::size_t i = 0; i < v.n; ++i) {
       double total[3], sr2 = 0.0, lr2 = 0.0;
@@ -408,6 +497,8 @@ class ElectrostaticForces final : public usr::Module {
   bool sr_done_ = false, lr_done_ = false;
   double evaluate_beyond2_ = 0.0, refresh_beyond2_ = 0.0;  // squared displacement limits, m^2
   CellField field_;
+  PoissonField poisson_;
+  bool warned_ = false;
   std::vector<double> restored_field_;
   std::vector<double> alpha_;       // per particle, see prepare_particles
   std::vector<std::size_t> cell_;   // per particle: its cell at the last evaluation (DIPOLE_LR)
@@ -423,7 +514,7 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
   bool ok = tfx_particle_add_column(ctx, kChargeColumn, 0.0) == TFX_OK;
   for (const char* column : kShortRangeColumns) ok = ok && tfx_particle_add_column(ctx, column, 0.0) == TFX_OK;
   for (const char* column : kEvaluatedAtColumns) ok = ok && tfx_particle_add_column(ctx, column, 0.0) == TFX_OK;
-  if (settings.model == Model::DipoleLongRange) {
+  if (settings.model == Model::DipoleLongRange || settings.model == Model::DipolePoisson) {
     for (const char* column : kLongRangeColumns) ok = ok && tfx_particle_add_column(ctx, column, 0.0) == TFX_OK;
     for (const char* column : kRefreshedAtColumns) ok = ok && tfx_particle_add_column(ctx, column, 0.0) == TFX_OK;
   }
@@ -488,7 +579,7 @@ void validate(tfx_context* ctx) {
 const usr::ModuleEntry& force_model_module_entry() {
   static const usr::ModuleEntry entry{
       .name = "ES_FORCES",
-      .doc = "Electrostatic forces: COULOMB, DIPOLE (seed eq. 8) or DIPOLE_LR (seed eqs. 8-11), with wall images",
+      .doc = "Electrostatic forces: COULOMB, DIPOLE (seed eq. 8), DIPOLE_LR (seed eqs. 8-11) or DIPOLE_POISSON, with wall images",
       .keywords = force_model_keywords(),
       .selected = selected,
       .create = create,
