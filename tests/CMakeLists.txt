@@ -51,3 +51,15 @@ if(TRIBOFIX_ES_TESTS)
   add_dependencies(test_electrostatics tribofix)
   gtest_discover_tests(test_electrostatics PROPERTIES LABELS electrostatics DISCOVERY_TIMEOUT 60)
 endif()
+
+# Gas solver tests: tests/gas/*.cpp (label "gas"; issue 4).
+file(GLOB TRIBOFIX_GAS_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/gas/*.cpp")
+if(TRIBOFIX_GAS_TESTS)
+  add_executable(test_gas ${TRIBOFIX_GAS_TESTS})
+  target_link_libraries(test_gas PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+  target_include_directories(test_gas PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_gas PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                              TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_gas tribofix)
+  gtest_discover_tests(test_gas PROPERTIES LABELS gas DISCOVERY_TIMEOUT 60)
+endif()

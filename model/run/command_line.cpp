@@ -9,7 +9,9 @@
 
 #include "model/input/keyword_docs.h"
 #include "model/input/mfix_parser.h"
+#include "model/run/batch.h"
 #include "model/run/dem_step.h"
+#include "model/run/gas_step.h"
 #include "model/run/module_table.h"
 #include "model/run/plugin_builder.h"
 #include "model/run/plugin_loader.h"
@@ -23,6 +25,7 @@ constexpr const char* kUsage =
     "usage: tribofix [-f FILE] [KEY=VALUE ...] [--check] [-l LEVEL] [-h] [-v] [-p]\n"
     "       tribofix --keywords [--format text|markdown] [--output FILE]\n"
     "       tribofix build-usr [DIR]\n"
+    "       tribofix batch [-f FILE] --vary KEY=v1,v2[,...] [--jobs N] [--out DIR] [KEY=VALUE ...]\n"
     "\n"
     "  -f, --file FILE    input file (default: mfix.dat, or the one *.mfx in this folder)\n"
     "  KEY=VALUE          override a keyword after the file (same checks; quotes optional)\n"
@@ -30,6 +33,8 @@ constexpr const char* kUsage =
     "  -l, --log LEVEL    console messages: ERROR, WARNING, STATUS (default) or INFO\n"
     "  --keywords         print the keyword registry (all keywords TriboFIX and MFIX know)\n"
     "  build-usr [DIR]    build DIR's usr_*.cpp/.f90 hooks into DIR/libtribofix_usr.so\n"
+    "  batch ...          run scenarios (the cross product of --vary) and compare them\n"
+    "                     (tribofix batch --help)\n"
     "  -p, --print-flags  print how this tribofix was built\n"
     "  -v, --version      print the version\n"
     "  -h, --help         print this help\n"
@@ -110,6 +115,7 @@ int build_usr_command(const std::filesystem::path& dir) {
 }  // namespace
 
 int tribofix_main(int argc, char** argv) {
+  if (argc > 1 && std::string_view(argv[1]) == "batch") return batch_main(argc, argv);
   CommandLine cl;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -225,6 +231,10 @@ int tribofix_main(int argc, char** argv) {
   options.run_dir = std::filesystem::current_path();
   options.console_level = cl.level;
   std::vector<std::unique_ptr<StepStage>> stages;
+  if (auto gas = make_gas_step(deck, cl.input_file, options.run_dir)) {
+    stages.push_back(std::move(gas));
+    options.max_outer_iterations = 0;  // the gas stage bounds its iterations (MAX_NIT per try, DT retries)
+  }
   if (auto dem = make_dem_step(deck, cl.input_file, options.run_dir)) stages.push_back(std::move(dem));
   return run_simulation(deck, options, std::move(stages));
 }

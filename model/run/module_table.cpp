@@ -8,6 +8,8 @@
 #include "des/particle_source.h"
 #include "electrostatics/force_models.h"
 #include "electrostatics/tribocharging.h"
+#include "model/fluid/gas_settings.h"
+#include "model/fluid/gas_setup.h"
 #include "model/input/core_keywords.h"
 #include "model/run/run_validation.h"
 #include "model/run/usr_context.h"
@@ -50,9 +52,22 @@ void validate_modules(const input::Deck& deck, const std::string& input_file, in
 }
 }  // namespace
 
+namespace {
+// The DEM's checks, which today also refuse RO_G0 /= 0 (no gas-particle coupling yet); a gas-only
+// deck (no SOLIDS_MODEL = 'DEM') is the gas solver's and skips them.
+void validate_dem_unless_gas_only(const input::Deck& deck, const std::string& input_file,
+                                  input::Diagnostics& diagnostics) {
+  if (des::dem_requested(deck) || !fluid::gas_requested(deck)) des::validate_dem(deck, input_file, diagnostics);
+}
+// The gas solver's checks, for gas-only decks (with DEM the refusal above speaks first).
+void validate_gas_only(const input::Deck& deck, const std::string& input_file, input::Diagnostics& diagnostics) {
+  if (!des::dem_requested(deck)) fluid::validate_gas(deck, input_file, diagnostics);
+}
+}  // namespace
+
 std::vector<input::Validator> input_validators() {
-  return {input::check_required, validate_run_control, des::validate_dem, des::validate_particle_sources,
-          des::io::validate_particle_output, validate_modules};
+  return {input::check_required, validate_run_control, validate_dem_unless_gas_only, validate_gas_only,
+          des::validate_particle_sources, des::io::validate_particle_output, validate_modules};
 }
 
 }  // namespace tribofix::run

@@ -261,11 +261,16 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
       const double dt_nominal = ctx.dt;
       if (ctx.time + ctx.dt > ctx.tstop + 1e-9 * ctx.dt) ctx.dt = ctx.tstop - ctx.time;
 
+      const double dt_step = ctx.dt;  // an iterating stage may lower it (the gas redoes a step with DT * DT_FAC)
+
       if (!call(&usr::Module::usr1, "usr1")) return 1;
       for (const auto& stage : stages) {
         if (!stage->iterates()) continue;
         IterationResult result = IterationResult::NotConverged;
-        for (int it = 1; it <= options.max_outer_iterations && result == IterationResult::NotConverged; ++it) {
+        // max_outer_iterations <= 0: the stage bounds its own iterations (the gas: MAX_NIT per try).
+        for (int it = 1; (options.max_outer_iterations <= 0 || it <= options.max_outer_iterations) &&
+                         result == IterationResult::NotConverged;
+             ++it) {
           ctx.outer_iteration = it;
           if (!call(&usr::Module::usr2, "usr2")) return 1;
           result = stage->iterate(&ctx);
@@ -283,7 +288,8 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
       if (failed("step")) return 1;
 
       ctx.time += ctx.dt;
-      ctx.dt = dt_nominal;
+      // A DT lowered by a stage is the next step's DT; stages may raise it again in end_step.
+      ctx.dt = ctx.dt != dt_step ? ctx.dt : dt_nominal;
       ++ctx.nstep;
       ++steps_this_run;
       for (const auto& stage : stages) stage->end_step(&ctx);

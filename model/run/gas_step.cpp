@@ -1,0 +1,314 @@
+#include "model/run/gas_step.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "des/io/monitor_csv.h"
+#include "des/io/particle_restart.h"
+#include "model/fluid/gas_initial_conditions.h"
+#include "model/fluid/gas_setup.h"
+#include "model/fluid/gas_snapshot.h"
+#include "model/fluid/time_step_control.h"
+#include "model/run/usr_context.h"
+
+namespace tribofix::run {
+namespace {
+
+std::string sci(double value, int digits = 4) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*E", digits, value);
+  return buffer;
+}
+
+// The gas state in the restart file (group /gas): every field the next step reads, bit for bit,
+// plus the time step control and the snapshot list.
+class GasRestartSection final : public RestartSection {
+ public:
+  const char* name() const override { return "gas"; }
+  void attach(fluid::GasSolver* solver, fluid::TimeStepControl* control, fluid::GasSnapshots* snapshots) {
+    solver_ = solver;
+    control_ = control;
+    snapshots_ = snapshots;
+  }
+  void write(hid_t group) const override {
+    using des::io::write_restart_array;
+    const grid::CartesianGrid& g = solver_->grid();
+    for (int a = 0; a < 3; ++a)
+      des::io::write_restart_value(group, std::string("cells_") + "xyz"[a], static_cast<std::int64_t>(g.cells(a)));
+    write_restart_array(group, "P_G", solver_->pressure_field());
+    write_restart_array(group, "EP_G", solver_->volume_fraction_field());
+    write_restart_array(group, "T_G", const_cast<fluid::GasSolver*>(solver_)->temperature_field());
+    write_restart_array(group, "previous_mass", const_cast<fluid::GasSolver*>(solver_)->previous_mass_field());
+    static const char* const names[3] = {"U_G", "V_G", "W_G"};
+    for (int a = 0; a < 3; ++a) write_restart_array(group, names[a], solver_->face_velocities(a));
+    const std::array<double, 5> state = control_->state();
+    write_restart_array(group, "dt_control", std::span<const double>(state));
+    std::vector<double> times;
+    std::vector<std::int64_t> indices;
+    for (const fluid::GasSnapshots::Entry& e : snapshots_->written()) {
+      times.push_back(e.time);
+      indices.push_back(e.index);
+    }
+    write_restart_array(group, "snapshot_times", std::span<const double>(times));
+    write_restart_array(group, "snapshot_indices", std::span<const std::int64_t>(indices));
+    des::io::write_restart_value(group, "next_snapshot", snapshots_->next_time());
+  }
+  void read(hid_t group) override {
+    for (int a = 0; a < 3; ++a)
+      cells_[static_cast<std::size_t>(a)] = des::io::read_restart_integer(group, std::string("cells_") + "xyz"[a]);
+    p_ = des::io::read_restart_doubles(group, "P_G");
+    ep_ = des::io::read_restart_doubles(group, "EP_G");
+    t_ = des::io::read_restart_doubles(group, "T_G");
+    previous_ = des::io::read_restart_doubles(group, "previous_mass");
+    static const char* const names[3] = {"U_G", "V_G", "W_G"};
+    for (int a = 0; a < 3; ++a) u_[static_cast<std::size_t>(a)] = des::io::read_restart_doubles(group, names[a]);
+    const std::vector<double> state = des::io::read_restart_doubles(group, "dt_control");
+    for (std::size_t i = 0; i < state_.size() && i < state.size(); ++i) state_[i] = state[i];
+    const std::vector<double> times = des::io::read_restart_doubles(group, "snapshot_times");
+    const std::vector<std::int64_t> indices = des::io::read_restart_int64s(group, "snapshot_indices");
+    entries_.clear();
+    for (std::size_t i = 0; i < times.size() && i < indices.size(); ++i) entries_.push_back({static_cast<long>(indices[i]), times[i]});
+    next_snapshot_ = des::io::read_restart_real(group, "next_snapshot");
+    loaded_ = true;
+  }
+  // Into the restored run's solver; false (with why) when the file does not fit the grid.
+  bool apply(fluid::GasSolver& solver, fluid::TimeStepControl& control, fluid::GasSnapshots& snapshots,
+             std::string& why) const {
+    if (!loaded_) {
+      why = "the restart file has no gas state (group /gas): it was written by a run without gas";
+      return false;
+    }
+    const grid::CartesianGrid& g = solver.grid();
+    for (int a = 0; a < 3; ++a)
+      if (cells_[static_cast<std::size_t>(a)] != g.cells(a) ||
+          u_[static_cast<std::size_t>(a)].size() != g.face_count(a)) {
+        why = "the gas grid of the restart file differs from the deck's (IMAX/JMAX/KMAX or NO_K changed)";
+        return false;
+      }
+    if (p_.size() != g.cell_count() || ep_.size() != p_.size() || t_.size() != p_.size() || previous_.size() != p_.size()) {
+      why = "the gas fields of the restart file do not fit the grid";
+      return false;
+    }
+    std::copy(p_.begin(), p_.end(), solver.pressure_field().begin());
+    std::copy(ep_.begin(), ep_.end(), solver.volume_fraction().begin());
+    std::copy(t_.begin(), t_.end(), solver.temperature_field().begin());
+    std::copy(previous_.begin(), previous_.end(), solver.previous_mass_field().begin());
+    for (int a = 0; a < 3; ++a)
+      std::copy(u_[static_cast<std::size_t>(a)].begin(), u_[static_cast<std::size_t>(a)].end(),
+                solver.velocity_field(a).begin());
+    control.restore(state_);
+    snapshots.restore(entries_, next_snapshot_);
+    return true;
+  }
+
+ private:
+  fluid::GasSolver* solver_ = nullptr;
+  fluid::TimeStepControl* control_ = nullptr;
+  fluid::GasSnapshots* snapshots_ = nullptr;
+  std::array<std::int64_t, 3> cells_{};
+  std::vector<double> p_, ep_, t_, previous_;
+  std::array<std::vector<double>, 3> u_;
+  std::array<double, 5> state_{};
+  std::vector<fluid::GasSnapshots::Entry> entries_;
+  double next_snapshot_ = 0.0;
+  bool loaded_ = false;
+};
+
+// SPX_DT(1..3) (EP_G, P_G, gas velocity in MFIX): the smallest defined, or 0 (no snapshots).
+double snapshot_interval(const input::Deck& deck) {
+  double interval = std::numeric_limits<double>::infinity();
+  for (int i = 1; i <= 3; ++i)
+    if (const auto dt = deck.real_if_defined("SPX_DT", i)) interval = std::min(interval, *dt);
+  return std::isfinite(interval) ? interval : 0.0;
+}
+
+class GasStep final : public StepStage {
+ public:
+  GasStep(const input::Deck& deck, std::filesystem::path input_file, std::filesystem::path run_dir)
+      : deck_(deck),
+        input_file_(std::move(input_file)),
+        run_dir_(std::move(run_dir)),
+        control_(deck.real("DT_MIN"), deck.real("DT_MAX"), deck.real("DT_FAC")) {}
+
+  const char* name() const override { return "gas"; }
+  bool iterates() const override { return true; }
+  std::vector<RestartSection*> restart_sections() override { return {&section_}; }
+
+  void initialize(tfx_context* ctx, StageServices& services, bool restarted) override {
+    services_ = &services;
+    input::Diagnostics diagnostics;
+    const std::string file = input_file_.string();
+    solver_ = fluid::make_gas_solver(deck_, file, diagnostics);
+    if (!solver_) {
+      std::string messages;
+      for (const input::Diagnostic& d : diagnostics.all()) messages += "\n" + d.format();
+      tfx_fail(ctx, ("the gas solver could not be set up:" + messages).c_str());
+      return;
+    }
+    snapshots_ = std::make_unique<fluid::GasSnapshots>(run_dir_, ctx->run_name, snapshot_interval(deck_));
+    try {
+      if (restarted) {
+        std::string why;
+        if (!section_.apply(*solver_, control_, *snapshots_, why)) {
+          tfx_fail(ctx, ("RESTART_1: " + why).c_str());
+          return;
+        }
+        solver_->finish_initialisation(true);
+      } else {
+        fluid::apply_gas_initial_conditions(*solver_, deck_, file, diagnostics);
+        for (const input::Diagnostic& d : diagnostics.all()) services.log(1, d.format());
+      }
+    } catch (const std::exception& e) {
+      tfx_fail(ctx, e.what());
+      return;
+    }
+    section_.attach(solver_.get(), &control_, snapshots_.get());
+    const fluid::GasSettings& s = solver_->settings();
+    const grid::CartesianGrid& g = solver_->grid();
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "gas: %d x %d x %d cells%s, %s, mu = %.4E Pa.s, momentum %s/%s, pressure correction %s; MAX_NIT = %d, "
+                  "TOL_RESID = %.2E, DT_FAC = %.3g",
+                  g.cells(0), g.cells(1), g.cells(2), g.two_d() ? " (2-D, NO_K)" : "",
+                  s.ideal_gas ? "ideal gas (MW_AVG)" : ("rho = " + sci(s.density) + " kg/m3").c_str(), s.viscosity,
+                  fluid::linear_method_name(s.momentum[0].method), fluid::limiter_name(s.convection[0]),
+                  fluid::linear_method_name(s.pressure.method), s.max_iterations, s.tolerance, s.dt_factor);
+    services.log(2, line);
+    flow_axis_ = main_flow_axis();
+    monitor_ = std::make_unique<des::io::MonitorCsv>(run_dir_ / (ctx->run_name + "_gas_monitor.csv"));
+    for (const char* column : {"dt", "outer_iterations", "resid_mass", "resid_u", "resid_v", "resid_w",
+                               "inflow_kg_s", "outflow_kg_s", "pressure_drop_pa"})
+      monitor_->add_column(column);
+    try {
+      monitor_->start(restarted, ctx->time);
+      if (!restarted) {
+        snapshots_->maybe_write(*solver_, ctx->time, true);
+        write_monitor(ctx->time, ctx->dt);
+      }
+    } catch (const std::exception& e) {
+      tfx_fail(ctx, e.what());
+    }
+  }
+
+  IterationResult iterate(tfx_context* ctx) override {
+    if (!in_step_) {
+      solver_->begin_step(ctx->dt);
+      in_step_ = true;
+      iterations_ = 0;
+    }
+    const fluid::OuterStatus status = solver_->iterate();
+    ++iterations_;
+    if (status == fluid::OuterStatus::Converged) {
+      in_step_ = false;
+      return IterationResult::Converged;
+    }
+    const bool diverged = status == fluid::OuterStatus::Diverged;
+    if (!diverged && iterations_ < solver_->settings().max_iterations) return IterationResult::NotConverged;
+
+    // MFIX: reject the step, DT * DT_FAC, redo it; stop below DT_MIN.
+    const fluid::OuterIterationReport& r = solver_->last_report();
+    const std::string reason = std::string(diverged ? "diverged" : "MAX_NIT reached") + " after " +
+                               std::to_string(iterations_) + " outer iterations (residuals: mass " +
+                               sci(r.mass_residual, 2) + ", U " + sci(r.momentum_residual[0], 2) + ", V " +
+                               sci(r.momentum_residual[1], 2) + ", W " + sci(r.momentum_residual[2], 2) + ")";
+    solver_->reject_step();
+    const std::optional<double> smaller = control_.after_failure(ctx->dt);
+    if (!smaller) {
+      services_->log(0, "gas at t = " + sci(ctx->time) + " s with DT = " + sci(ctx->dt) + " s " + reason + "; " +
+                            (control_.adaptive() ? "DT * DT_FAC = " + sci(ctx->dt * deck_.real("DT_FAC")) +
+                                                       " s would be below DT_MIN = " + sci(deck_.real("DT_MIN")) + " s"
+                                                 : std::string("DT_FAC = 1 keeps DT constant")) +
+                            ": the run stops (lower DT or DT_MIN, raise MAX_NIT, or relax UR_FAC); the last restart "
+                            "and outputs are kept");
+      in_step_ = false;
+      return IterationResult::Diverged;
+    }
+    services_->log(1, "gas at t = " + sci(ctx->time) + " s with DT = " + sci(ctx->dt) + " s " + reason +
+                          ": DT reduced to " + sci(*smaller) + " s and the step redone");
+    ctx->dt = *smaller;
+    solver_->begin_step(ctx->dt);
+    iterations_ = 0;
+    return IterationResult::NotConverged;
+  }
+
+  void end_step(tfx_context* ctx) override {
+    solver_->accept_step();
+    const double step_dt = step_dt_of(ctx);
+    const fluid::OuterIterationReport& r = solver_->last_report();
+    char line[300];
+    std::snprintf(line, sizeof line, "gas t = %.5E s  DT = %.4E s  NIT = %d  resid mass %.2E  U %.2E  V %.2E  W %.2E",
+                  ctx->time, step_dt, iterations_, r.mass_residual, r.momentum_residual[0], r.momentum_residual[1],
+                  r.momentum_residual[2]);
+    services_->log(3, line);
+    last_iterations_ = iterations_;
+    try {
+      snapshots_->maybe_write(*solver_, ctx->time);
+      write_monitor(ctx->time, step_dt);
+    } catch (const std::exception& e) {
+      tfx_fail(ctx, e.what());
+    }
+    const double next = control_.after_success(ctx->dt, iterations_);
+    if (next != ctx->dt)
+      services_->log(3, "gas: DT " + sci(ctx->dt) + " s -> " + sci(next) + " s (outer iterations per simulated second)");
+    ctx->dt = next;
+  }
+
+ private:
+  // The DT of the step just done (the run loop restores the nominal DT before end_step; only the
+  // shortened last step differs).
+  double step_dt_of(const tfx_context* ctx) const { return ctx->dt; }
+
+  // The axis of the first inflow region's normal, else of gravity, else y.
+  int main_flow_axis() const {
+    for (const fluid::GasBc& bc : solver_->boundaries().regions())
+      if (bc.kind == fluid::GasBcKind::MassInflow || bc.kind == fluid::GasBcKind::PressureInflow)
+        return geometry::face_axis(bc.face);
+    const std::array<double, 3>& g = solver_->settings().gravity;
+    int axis = 1;
+    for (int a = 0; a < 3; ++a)
+      if (std::fabs(g[static_cast<std::size_t>(a)]) > std::fabs(g[static_cast<std::size_t>(axis)])) axis = a;
+    return axis;
+  }
+
+  void write_monitor(double time, double dt) {
+    const fluid::OuterIterationReport& r = solver_->last_report();
+    const fluid::GasSolver::FlowRates flow = solver_->boundary_mass_flow();
+    monitor_->set("dt", dt);
+    monitor_->set("outer_iterations", static_cast<double>(iterations_));
+    monitor_->set("resid_mass", r.mass_residual);
+    monitor_->set("resid_u", r.momentum_residual[0]);
+    monitor_->set("resid_v", r.momentum_residual[1]);
+    monitor_->set("resid_w", r.momentum_residual[2]);
+    monitor_->set("inflow_kg_s", flow.inflow);
+    monitor_->set("outflow_kg_s", flow.outflow);
+    // Between the first and the last cell layer along the main flow axis.
+    const grid::CartesianGrid& g = solver_->grid();
+    monitor_->set("pressure_drop_pa", solver_->layer_mean_pressure(flow_axis_, 0) -
+                                          solver_->layer_mean_pressure(flow_axis_, g.cells(flow_axis_) - 1));
+    monitor_->write_row(time);
+  }
+
+  const input::Deck& deck_;
+  std::filesystem::path input_file_, run_dir_;
+  StageServices* services_ = nullptr;
+  std::unique_ptr<fluid::GasSolver> solver_;
+  fluid::TimeStepControl control_;
+  std::unique_ptr<fluid::GasSnapshots> snapshots_;
+  std::unique_ptr<des::io::MonitorCsv> monitor_;
+  GasRestartSection section_;
+  bool in_step_ = false;
+  int iterations_ = 0;
+  int last_iterations_ = 0;
+  int flow_axis_ = 1;
+};
+
+}  // namespace
+
+std::unique_ptr<StepStage> make_gas_step(const input::Deck& deck, const std::filesystem::path& input_file,
+                                         const std::filesystem::path& run_dir) {
+  if (!fluid::gas_requested(deck)) return nullptr;
+  return std::make_unique<GasStep>(deck, input_file, run_dir);
+}
+
+}  // namespace tribofix::run
