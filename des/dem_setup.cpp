@@ -40,14 +40,11 @@ double largest_diameter(const input::Deck& deck) {
 }  // namespace
 
 void validate_dem(const input::Deck& deck, const std::string& input_file, input::Diagnostics& diagnostics) {
-  if (deck.defined("RO_G0") && deck.real("RO_G0") != 0.0)
-    diagnostics.error(input::location_of(deck, "RO_G0", input_file), "RO_G0",
-                      "the gas phase is not implemented yet: RO_G0 = 0.0 runs a pure granular DEM (no gas)");
   if (!dem_requested(deck)) return;
-  if (!deck.defined("RO_G0"))
+  if (!deck.defined("RO_G0") && !deck.defined("MW_AVG"))
     diagnostics.error({input_file, 0}, "RO_G0",
-                      "a DEM case needs RO_G0: 0.0 for a pure granular run (the gas phase is not implemented yet; "
-                      "MFIX would use the ideal gas law when RO_G0 is undefined)");
+                      "a DEM case needs its gas: RO_G0 (kg/m3; 0.0 = pure granular, no gas) or MW_AVG (ideal gas, "
+                      "MFIX's rule when RO_G0 is undefined)");
   (void)Domain::from_deck(deck, input_file, diagnostics);
   const contact::ContactTable table = contact::ContactTable::from_deck(deck, diagnostics, input_file);
   if (!diagnostics.has_errors()) (void)contact::dem_time_step_from_deck(deck, table, diagnostics, input_file);

@@ -32,6 +32,7 @@ target_sources(tribofix_core PRIVATE
   run/run_validation.cpp
   run/usr_plugin_module.cpp
   run/dem_step.cpp
+  run/cfd_dem_link.cpp
   run/gas_step.cpp
   run/command_line.cpp
   run/batch.cpp

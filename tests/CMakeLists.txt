@@ -63,3 +63,26 @@ if(TRIBOFIX_GAS_TESTS)
   add_dependencies(test_gas tribofix)
   gtest_discover_tests(test_gas PROPERTIES LABELS gas DISCOVERY_TIMEOUT 60)
 endif()
+
+# CFD-DEM runs through the executable (gas + DEM + coupling): tests/cfd_dem/*.cpp (label "cfd_dem";
+# the long ones in tests/cfd_dem/long, label "long").
+file(GLOB TRIBOFIX_CFD_DEM_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cfd_dem/*.cpp")
+if(TRIBOFIX_CFD_DEM_TESTS)
+  add_executable(test_cfd_dem ${TRIBOFIX_CFD_DEM_TESTS})
+  target_link_libraries(test_cfd_dem PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+  target_include_directories(test_cfd_dem PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_cfd_dem PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                                  TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_cfd_dem tribofix)
+  gtest_discover_tests(test_cfd_dem PROPERTIES LABELS cfd_dem DISCOVERY_TIMEOUT 60)
+endif()
+file(GLOB TRIBOFIX_CFD_DEM_LONG_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cfd_dem/long/*.cpp")
+if(TRIBOFIX_CFD_DEM_LONG_TESTS)
+  add_executable(test_cfd_dem_long ${TRIBOFIX_CFD_DEM_LONG_TESTS})
+  target_link_libraries(test_cfd_dem_long PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+  target_include_directories(test_cfd_dem_long PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(test_cfd_dem_long PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                                       TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_cfd_dem_long tribofix)
+  gtest_discover_tests(test_cfd_dem_long PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
+endif()

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "des/dem_setup.h"
+#include "model/fluid/gas_settings.h"
 #include "model/input/keyword_docs.h"
 #include "model/input/mfix_parser.h"
 #include "model/run/batch.h"
@@ -231,11 +233,15 @@ int tribofix_main(int argc, char** argv) {
   options.run_dir = std::filesystem::current_path();
   options.console_level = cl.level;
   std::vector<std::unique_ptr<StepStage>> stages;
-  if (auto gas = make_gas_step(deck, cl.input_file, options.run_dir)) {
+  // CFD-DEM: gas and particles share the coupling; the gas stage goes first (MFIX's order: the
+  // fluid step, then the DEM substeps in the new gas field).
+  std::shared_ptr<CfdDemLink> link;
+  if (fluid::gas_requested(deck) && des::dem_requested(deck)) link = std::make_shared<CfdDemLink>(deck);
+  if (auto gas = make_gas_step(deck, cl.input_file, options.run_dir, link)) {
     stages.push_back(std::move(gas));
     options.max_outer_iterations = 0;  // the gas stage bounds its iterations (MAX_NIT per try, DT retries)
   }
-  if (auto dem = make_dem_step(deck, cl.input_file, options.run_dir)) stages.push_back(std::move(dem));
+  if (auto dem = make_dem_step(deck, cl.input_file, options.run_dir, link)) stages.push_back(std::move(dem));
   return run_simulation(deck, options, std::move(stages));
 }
 

@@ -69,8 +69,10 @@ std::array<int, 3> grid_cells(const input::Deck& deck) {
 
 class DemStep final : public StepStage {
  public:
-  DemStep(const input::Deck& deck, std::filesystem::path input_file, std::filesystem::path run_dir)
-      : deck_(deck),
+  DemStep(const input::Deck& deck, std::filesystem::path input_file, std::filesystem::path run_dir,
+          std::shared_ptr<CfdDemLink> link)
+      : link_(std::move(link)),
+        deck_(deck),
         input_file_(std::move(input_file)),
         run_dir_(std::move(run_dir)),
         read_section_(restored_) {
@@ -132,6 +134,7 @@ class DemStep final : public StepStage {
 
     const des::DemSettings& settings = solver_->settings();
     ctx->particles = &solver_->particles();
+    if (link_) link_->attach_particles(&solver_->particles());
     ctx->domain = &solver_->domain();
     pair_lists_ = std::make_unique<des::PairLists>(settings.skin);
     for (double range : ctx->pending_pair_ranges) pair_lists_->open(range);
@@ -208,7 +211,7 @@ class DemStep final : public StepStage {
   }
 
   void advance(tfx_context* ctx) override {
-    Hooks hooks(*ctx, *services_);
+    Hooks hooks(*ctx, *services_, link_.get());
     if (!solver_->advance(ctx->time, ctx->dt, ctx->gravity, hooks)) {
       if (!ctx->failed) tfx_fail(ctx, solver_->failure().c_str());
     }
@@ -246,14 +249,21 @@ class DemStep final : public StepStage {
   // The modules' usrN_des hooks and contact events, with ctx updated for them.
   class Hooks final : public des::DesHooks {
    public:
-    Hooks(tfx_context& ctx, StageServices& services) : ctx_(ctx), services_(services) {}
+    Hooks(tfx_context& ctx, StageServices& services, CfdDemLink* link) : ctx_(ctx), services_(services), link_(link) {}
     bool call(des::DesCallPoint point, double des_time, double dtsolid) override {
       ctx_.des_time = des_time;
       ctx_.dtsolid = dtsolid;
+      // The gas forces (CFD-DEM) at MFIX's points, before the modules' hooks.
       switch (point) {
-        case des::DesCallPoint::Usr0: return services_.call_hooks(&usr::Module::usr0_des);
-        case des::DesCallPoint::Usr1: return services_.call_hooks(&usr::Module::usr1_des);
-        case des::DesCallPoint::Usr2: return services_.call_hooks(&usr::Module::usr2_des);
+        case des::DesCallPoint::Usr0:
+          if (link_) link_->begin_fluid_step();
+          return services_.call_hooks(&usr::Module::usr0_des);
+        case des::DesCallPoint::Usr1:
+          if (link_) link_->add_particle_forces();
+          return services_.call_hooks(&usr::Module::usr1_des);
+        case des::DesCallPoint::Usr2:
+          if (link_) link_->end_substep();
+          return services_.call_hooks(&usr::Module::usr2_des);
         case des::DesCallPoint::Usr3: return services_.call_hooks(&usr::Module::usr3_des);
       }
       return true;
@@ -266,8 +276,10 @@ class DemStep final : public StepStage {
    private:
     tfx_context& ctx_;
     StageServices& services_;
+    CfdDemLink* link_;
   };
 
+  std::shared_ptr<CfdDemLink> link_;
   const input::Deck& deck_;
   std::filesystem::path input_file_;
   std::filesystem::path run_dir_;
@@ -288,9 +300,9 @@ class DemStep final : public StepStage {
 }  // namespace
 
 std::unique_ptr<StepStage> make_dem_step(const input::Deck& deck, const std::filesystem::path& input_file,
-                                         const std::filesystem::path& run_dir) {
+                                         const std::filesystem::path& run_dir, std::shared_ptr<CfdDemLink> link) {
   if (!des::dem_requested(deck)) return nullptr;
-  return std::make_unique<DemStep>(deck, input_file, run_dir);
+  return std::make_unique<DemStep>(deck, input_file, run_dir, std::move(link));
 }
 
 }  // namespace tribofix::run

@@ -125,8 +125,10 @@ double snapshot_interval(const input::Deck& deck) {
 
 class GasStep final : public StepStage {
  public:
-  GasStep(const input::Deck& deck, std::filesystem::path input_file, std::filesystem::path run_dir)
-      : deck_(deck),
+  GasStep(const input::Deck& deck, std::filesystem::path input_file, std::filesystem::path run_dir,
+          std::shared_ptr<CfdDemLink> link)
+      : link_(std::move(link)),
+        deck_(deck),
         input_file_(std::move(input_file)),
         run_dir_(std::move(run_dir)),
         control_(deck.real("DT_MIN"), deck.real("DT_MAX"), deck.real("DT_FAC")) {}
@@ -164,6 +166,7 @@ class GasStep final : public StepStage {
       return;
     }
     section_.attach(solver_.get(), &control_, snapshots_.get());
+    if (link_) link_->attach_gas(solver_.get());
     const fluid::GasSettings& s = solver_->settings();
     const grid::CartesianGrid& g = solver_->grid();
     char line[400];
@@ -178,7 +181,7 @@ class GasStep final : public StepStage {
     flow_axis_ = main_flow_axis();
     monitor_ = std::make_unique<des::io::MonitorCsv>(run_dir_ / (ctx->run_name + "_gas_monitor.csv"));
     for (const char* column : {"dt", "outer_iterations", "resid_mass", "resid_u", "resid_v", "resid_w",
-                               "inflow_kg_s", "outflow_kg_s", "pressure_drop_pa"})
+                               "inflow_kg_s", "outflow_kg_s", "pressure_drop_pa", "pressure_drop_faces_pa"})
       monitor_->add_column(column);
     try {
       monitor_->start(restarted, ctx->time);
@@ -193,6 +196,13 @@ class GasStep final : public StepStage {
 
   IterationResult iterate(tfx_context* ctx) override {
     if (!in_step_) {
+      // CFD-DEM: the particles' volume fraction and drag for this step (mfix.md §5.5).
+      if (link_ && !link_->before_gas_step()) {
+        services_->log(0, "overpacked cells at t = " + sci(ctx->time) + " s (the particles' volume fraction leaves no "
+                          "room for gas; DES_EPG_CLIP limits it): " + link_->why() +
+                          "; the run stops, the last snapshot and restart are kept");
+        return IterationResult::Diverged;
+      }
       solver_->begin_step(ctx->dt);
       in_step_ = true;
       iterations_ = 0;
@@ -201,6 +211,7 @@ class GasStep final : public StepStage {
     ++iterations_;
     if (status == fluid::OuterStatus::Converged) {
       in_step_ = false;
+      if (link_) link_->after_gas_step();  // the fields the DEM substeps of this step see
       return IterationResult::Converged;
     }
     const bool diverged = status == fluid::OuterStatus::Diverged;
@@ -284,11 +295,21 @@ class GasStep final : public StepStage {
     monitor_->set("outflow_kg_s", flow.outflow);
     // Between the first and the last cell layer along the main flow axis.
     const grid::CartesianGrid& g = solver_->grid();
+    const int last = g.cells(flow_axis_) - 1;
     monitor_->set("pressure_drop_pa", solver_->layer_mean_pressure(flow_axis_, 0) -
-                                          solver_->layer_mean_pressure(flow_axis_, g.cells(flow_axis_) - 1));
+                                          solver_->layer_mean_pressure(flow_axis_, last));
+    // Between the two end faces, extrapolated linearly from the two outermost layers at each end:
+    // the bed pressure drop counts the particles below the first layer's centre too.
+    if (last >= 1) {
+      const double p0 = solver_->layer_mean_pressure(flow_axis_, 0), p1 = solver_->layer_mean_pressure(flow_axis_, 1);
+      const double pn = solver_->layer_mean_pressure(flow_axis_, last);
+      const double pm = solver_->layer_mean_pressure(flow_axis_, last - 1);
+      monitor_->set("pressure_drop_faces_pa", (p0 + 0.5 * (p0 - p1)) - (pn + 0.5 * (pn - pm)));
+    }
     monitor_->write_row(time);
   }
 
+  std::shared_ptr<CfdDemLink> link_;
   const input::Deck& deck_;
   std::filesystem::path input_file_, run_dir_;
   StageServices* services_ = nullptr;
@@ -306,9 +327,9 @@ class GasStep final : public StepStage {
 }  // namespace
 
 std::unique_ptr<StepStage> make_gas_step(const input::Deck& deck, const std::filesystem::path& input_file,
-                                         const std::filesystem::path& run_dir) {
+                                         const std::filesystem::path& run_dir, std::shared_ptr<CfdDemLink> link) {
   if (!fluid::gas_requested(deck)) return nullptr;
-  return std::make_unique<GasStep>(deck, input_file, run_dir);
+  return std::make_unique<GasStep>(deck, input_file, run_dir, std::move(link));
 }
 
 }  // namespace tribofix::run

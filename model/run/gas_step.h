@@ -11,12 +11,14 @@
 #include <memory>
 
 #include "model/input/deck.h"
+#include "model/run/cfd_dem_link.h"
 #include "model/run/step_stage.h"
 
 namespace tribofix::run {
 
 // The gas stage when the deck has a gas phase (fluid::gas_requested), else nullptr.
+// link: the CFD-DEM coupling when the deck also has DEM particles (else null).
 std::unique_ptr<StepStage> make_gas_step(const input::Deck& deck, const std::filesystem::path& input_file,
-                                         const std::filesystem::path& run_dir);
+                                         const std::filesystem::path& run_dir, std::shared_ptr<CfdDemLink> link = nullptr);
 
 }  // namespace tribofix::run

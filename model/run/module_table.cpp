@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "des/coupling/coupling_keywords.h"
 #include "des/dem_setup.h"
 #include "des/io/output_keywords.h"
 #include "des/io/output_validation.h"
@@ -53,21 +54,17 @@ void validate_modules(const input::Deck& deck, const std::string& input_file, in
 }  // namespace
 
 namespace {
-// The DEM's checks, which today also refuse RO_G0 /= 0 (no gas-particle coupling yet); a gas-only
-// deck (no SOLIDS_MODEL = 'DEM') is the gas solver's and skips them.
-void validate_dem_unless_gas_only(const input::Deck& deck, const std::string& input_file,
-                                  input::Diagnostics& diagnostics) {
-  if (des::dem_requested(deck) || !fluid::gas_requested(deck)) des::validate_dem(deck, input_file, diagnostics);
-}
-// The gas solver's checks, for gas-only decks (with DEM the refusal above speaks first).
-void validate_gas_only(const input::Deck& deck, const std::string& input_file, input::Diagnostics& diagnostics) {
-  if (!des::dem_requested(deck)) fluid::validate_gas(deck, input_file, diagnostics);
+// The gas-particle coupling's keywords, for decks with both (a pure granular deck warns that they
+// have no effect; validate_coupling says so itself).
+void validate_cfd_dem(const input::Deck& deck, const std::string& input_file, input::Diagnostics& diagnostics) {
+  if (des::dem_requested(deck)) des::coupling::validate_coupling(deck, input_file, diagnostics);
 }
 }  // namespace
 
 std::vector<input::Validator> input_validators() {
-  return {input::check_required, validate_run_control, validate_dem_unless_gas_only, validate_gas_only,
-          des::validate_particle_sources, des::io::validate_particle_output, validate_modules};
+  return {input::check_required,          validate_run_control, des::validate_dem, fluid::validate_gas,
+          validate_cfd_dem,               des::validate_particle_sources, des::io::validate_particle_output,
+          validate_modules};
 }
 
 }  // namespace tribofix::run

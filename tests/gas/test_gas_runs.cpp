@@ -51,9 +51,10 @@ TEST(GasRun, FlagshipInletWritesSnapshotsMonitorAndRestart) {
   const std::string xmf = read_file(dir.path() / "JET_gas.xmf");
   EXPECT_NE(xmf.find("3DRectMesh"), std::string::npos);
   EXPECT_NE(xmf.find("JET_gas_00003.h5:/V_G"), std::string::npos);
-  // time, dt, outer_iterations, resid_mass, resid_u, resid_v, resid_w, inflow, outflow, dp
+  // time, dt, outer_iterations, resid_mass, resid_u, resid_v, resid_w, inflow, outflow, dp (layer
+  // centres), dp (end faces)
   const std::vector<double> row = last_row(dir.path() / "JET_gas_monitor.csv");
-  ASSERT_EQ(row.size(), 10u);
+  ASSERT_EQ(row.size(), 11u);
   const double inflow = 1.2 * 1.5 * 0.006 * 0.006;  // the 6 x 6 mm inlet
   EXPECT_NEAR(row[7], inflow, 1e-12 * inflow);
   EXPECT_NEAR(row[8], inflow, 0.01 * inflow);  // still filling the column's momentum: within 1 %
