@@ -137,9 +137,12 @@ void validate_particle_output(const input::Deck& deck, const std::string& file, 
   if (print_des && !deck.defined("SPX_DT", 1))
     error("PRINT_DES_DATA", Index(), "PRINT_DES_DATA = .T. writes the particle files every SPX_DT(1), which is "
                                      "undefined; give e.g. SPX_DT(1) = 0.01");
-  std::vector<Index> idle;  // SPX_DT elements that set nothing
+  // SPX_DT elements that set nothing: with a gas phase, SPX_DT(1..3) set the gas snapshots.
+  const bool gas = (deck.defined("RO_G0") && deck.real("RO_G0") != 0.0) || (!deck.defined("RO_G0") && deck.defined("MW_AVG"));
+  std::vector<Index> idle;
   for (const auto& [key, entry] : deck.entries())
-    if (key.first == "SPX_DT" && !(key.second.at[0] == 1 && print_des)) idle.push_back(key.second);
+    if (key.first == "SPX_DT" && !(key.second.at[0] == 1 && print_des) && !(gas && key.second.at[0] <= 3))
+      idle.push_back(key.second);
   if (!idle.empty()) {
     std::string list;
     for (const Index& index : idle) list += (list.empty() ? "" : ", ") + element("SPX_DT", index.at[0]);

@@ -8,8 +8,9 @@ namespace tribofix::run {
 
 CfdDemLink::CfdDemLink(const input::Deck& deck) : settings_(des::coupling::coupling_settings_from_deck(deck)) {}
 
-void CfdDemLink::attach_gas(fluid::GasSolver* solver) {
+void CfdDemLink::attach_gas(fluid::GasSolver* solver, bool restarted) {
   solver_ = solver;
+  initial_fraction_pending_ = !restarted;
   const grid::CartesianGrid& g = solver->grid();
   des::coupling::Grid grid;
   for (int a = 0; a < 3; ++a) {
@@ -68,6 +69,10 @@ bool CfdDemLink::before_gas_step() {
   const std::span<const double> eps_g = coupling_->eps_g();
   std::span<double> ep = solver_->volume_fraction();
   std::copy(eps_g.begin(), eps_g.end(), ep.begin());
+  if (initial_fraction_pending_) {
+    solver_->finish_initialisation(false);  // the old level: the gas between the particles
+    initial_fraction_pending_ = false;
+  }
   coupling_->gas_exchange(*particles_, fields(), exchange_);
   std::copy(exchange_.f_gs.begin(), exchange_.f_gs.end(), solver_->drag_coefficient().begin());
   for (int a = 0; a < 3; ++a) {

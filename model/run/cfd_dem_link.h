@@ -25,8 +25,10 @@ class CfdDemLink {
  public:
   explicit CfdDemLink(const input::Deck& deck);
 
-  // The gas stage attaches its solver (initialize), the DEM stage its particles.
-  void attach_gas(fluid::GasSolver* solver);
+  // The gas stage attaches its solver (initialize), the DEM stage its particles. In a new run the
+  // particles' volume fraction replaces IC_EP_G before the first step (as MFIX's DEM does), so
+  // the first step's old time level holds the gas the particles leave room for.
+  void attach_gas(fluid::GasSolver* solver, bool restarted);
   void attach_particles(des::ParticleStore* particles);
   bool ready() const { return solver_ && particles_ && coupling_; }
 
@@ -54,6 +56,7 @@ class CfdDemLink {
   std::array<std::vector<double>, 3> u_, grad_p_;
   std::vector<double> rho_, mu_;
   bool have_fields_ = false;
+  bool initial_fraction_pending_ = false;  // new run: eps_g from the particles before step 1
   std::string why_;
 };
 

@@ -166,7 +166,7 @@ class GasStep final : public StepStage {
       return;
     }
     section_.attach(solver_.get(), &control_, snapshots_.get());
-    if (link_) link_->attach_gas(solver_.get());
+    if (link_) link_->attach_gas(solver_.get(), restarted);
     const fluid::GasSettings& s = solver_->settings();
     const grid::CartesianGrid& g = solver_->grid();
     char line[400];
