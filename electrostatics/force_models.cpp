@@ -250,6 +250,12 @@ class ElectrostaticForces final : public usr::Module {
   // field applied at the particles' current positions into es_lr.
   void evaluate(tfx_context* ctx, View& v) {
     for (std::size_t a = 0; a < 3; ++a) std::fill_n(v.sr[a], v.n, 0.0);
+    // A neutral bed (a charging run's start) feels nothing: no pair list, no sweep.
+    if (std::none_of(v.q, v.q + v.n, [](double q) { return q != 0.0; })) {
+      if (has_far_field())
+        for (std::size_t a = 0; a < 3; ++a) std::fill_n(v.lr[a], v.n, 0.0);
+      return;
+    }
     prepare_particles(v);
     const bool far = s_.model == Model::DipoleLongRange;
     const bool correct = far && s_.lr_exclude_sr;

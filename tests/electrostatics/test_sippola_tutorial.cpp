@@ -1,0 +1,77 @@
+// tutorials/sippola_column: the flagship case's files pass --check, and a tiny version (2000
+// particles, 2 ms) runs through the batch command over the three models with the tutorial's plot
+// script: every scenario folder, the summary and every figure exist and hold finite data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "../cli/cli_support.h"
+
+namespace fs = std::filesystem;
+
+namespace tribofix::testing {
+namespace {
+
+const fs::path kTutorial = fs::path(TRIBOFIX_SOURCE_DIR) / "tutorials" / "sippola_column";
+
+TEST(SippolaTutorial, ChecksClean) {
+  const Result r = run_tribofix(kTutorial, {"--check", "-f", "mfix.dat"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("DES_ES_MODEL"), std::string::npos);
+}
+
+TEST(SippolaTutorial, TinyBatchOfTheThreeModelsWithItsFigures) {
+  TempDir dir("sippola_tiny");
+  fs::copy_file(kTutorial / "mfix.dat", dir.path() / "mfix.dat");
+  const Result r = run_tribofix(dir.path(), {"batch", "-f", "mfix.dat", "--vary", "DES_ES_MODEL=COULOMB,DIPOLE,DIPOLE_LR",
+                                             "--jobs", "2", "--no-plots", "IC_DES_NP(2,1)=2000", "TSTOP=0.002",
+                                             "RES_DT=0.002", "PART_SNAPSHOT_DT=0.001", "DES_TC_ACCELERATION=50.0"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (const char* model : {"COULOMB", "DIPOLE", "DIPOLE_LR"}) {
+    const fs::path folder = dir.path() / "batch" / (std::string("DES_ES_MODEL=") + model);
+    EXPECT_TRUE(fs::exists(folder / "SIPPOLA_monitor.csv")) << folder;
+    EXPECT_TRUE(fs::exists(folder / "SIPPOLA_gas_monitor.csv")) << folder;
+    EXPECT_TRUE(fs::exists(folder / "SIPPOLA_particles_000002.h5")) << folder;
+  }
+  EXPECT_TRUE(fs::exists(dir.path() / "batch" / "comparison" / "summary.csv"));
+  const std::string command = "/usr/bin/python3 " + shell_quote((kTutorial / "plot_sippola.py").string()) + " " +
+                              shell_quote((dir.path() / "batch").string()) + " > " +
+                              shell_quote((dir.path() / "plot.out").string()) + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir.path() / "plot.out");
+  for (const char* png : {"charge_vs_time.png", "fes_over_weight.png", "short_vs_long.png", "snapshots.png",
+                          "wall_layer.png", "pressure_drop.png"}) {
+    const fs::path file = dir.path() / "batch" / "comparison" / png;
+    ASSERT_TRUE(fs::exists(file)) << png;
+    EXPECT_EQ(read_file(file).substr(1, 3), "PNG") << png;
+  }
+  // The summary: one row per model, every number finite, charging under way (negative: the
+  // particles' work function is above the walls').
+  std::ifstream summary(dir.path() / "batch" / "comparison" / "sippola_summary.csv");
+  std::string line;
+  std::getline(summary, line);
+  int rows = 0;
+  while (std::getline(summary, line)) {
+    ++rows;
+    std::istringstream cells(line);
+    std::string cell;
+    std::getline(cells, cell, ',');  // the model
+    int column = 0;
+    while (std::getline(cells, cell, ',')) {
+      ++column;
+      if (column == 7) continue;  // held fraction: needs 50 ms of snapshots
+      EXPECT_TRUE(std::isfinite(std::stod(cell))) << line;
+      if (column == 2) {
+        EXPECT_LT(std::stod(cell), 0.0) << "mean charge: " << line;
+      }
+    }
+  }
+  EXPECT_EQ(rows, 3);
+}
+
+}  // namespace
+}  // namespace tribofix::testing

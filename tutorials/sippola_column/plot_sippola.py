@@ -1,0 +1,182 @@
+#!/usr/bin/python3
+"""The Sippola column's comparison figures from a `tribofix batch` folder (seed Figs. 3-4).
+
+    /usr/bin/python3 plot_sippola.py BATCH_DIR            (e.g. batch/ next to mfix.dat)
+
+Reads each scenario folder's SIPPOLA_monitor.csv, SIPPOLA_gas_monitor.csv and particle snapshots
+(SIPPOLA_particles_NNNNNN.h5) and writes into BATCH_DIR/comparison/:
+  charge_vs_time.png     mean particle charge vs time per model            (seed Fig. 3b)
+  fes_over_weight.png    mean |F_es|/(m g) vs time per model               (seed Fig. 4a)
+  short_vs_long.png      mean |F_SR| and |F_LR| vs time for DIPOLE_LR      (seed Fig. 4b)
+  snapshots.png          the last snapshot of each model, front view, coloured by charge (Fig. 3a)
+  wall_layer.png         fraction of particles within one diameter of a side wall, and of those
+                         the fraction there for more than 50 ms (consecutive snapshots)
+  pressure_drop.png      bed pressure drop (end faces) vs time
+and prints sippola_summary.csv (the numbers the tutorial README quotes). Needs Debian's
+python3-matplotlib, python3-numpy and python3-h5py (scripts/setup.sh installs them).
+"""
+import csv
+import glob
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+WIDTH = 0.010      # column cross-section, m (mfix.dat)
+DIAMETER = 276e-6  # m
+HOLD = 0.050       # s: "held at the wall" threshold
+
+
+def monitor(path):
+    if not os.path.exists(path):
+        return {}
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(f) if r]
+    header, body = rows[0], rows[1:]
+    data = {name: [] for name in header}
+    for r in body:
+        for k, name in enumerate(header):
+            try:
+                data[name].append(float(r[k]) if k < len(r) and r[k] != "" else np.nan)
+            except ValueError:
+                data[name].append(np.nan)
+    return {k: np.array(v) for k, v in data.items()}
+
+
+def snapshots(folder):
+    out = []
+    for path in sorted(glob.glob(os.path.join(folder, "SIPPOLA_particles_*.h5"))):
+        with h5py.File(path, "r") as f:
+            t = float(f.attrs["time"]) if "time" in f.attrs else np.nan
+            out.append((t, f["id"][:], f["position"][:], f["charge"][:] if "charge" in f else None))
+    return out
+
+
+def wall_layer(snaps):
+    """time, fraction near a side wall, fraction of those held > HOLD (near the wall in every
+    snapshot of the last HOLD seconds)."""
+    times, near_fraction, held_fraction = [], [], []
+    history = []  # (time, set of ids near a wall)
+    for t, ids, x, _ in snaps:
+        d = np.minimum.reduce([x[:, 0], WIDTH - x[:, 0], x[:, 2], WIDTH - x[:, 2]])
+        near = set(ids[d < DIAMETER].tolist())
+        history.append((t, near))
+        held = set(near)
+        for t_old, old in history:
+            if t - t_old <= HOLD + 1e-9:
+                held &= old
+        enough = history[0][0] <= t - HOLD + 1e-9
+        times.append(t)
+        near_fraction.append(len(near) / max(1, len(ids)))
+        held_fraction.append(len(held) / max(1, len(near)) if enough and near else np.nan)
+    return np.array(times), np.array(near_fraction), np.array(held_fraction)
+
+
+def main(batch):
+    scenarios = sorted(d for d in glob.glob(os.path.join(batch, "DES_ES_MODEL=*")) if os.path.isdir(d))
+    if not scenarios:
+        sys.exit(f"plot_sippola.py: no DES_ES_MODEL=* folders in {batch}")
+    out = os.path.join(batch, "comparison")
+    os.makedirs(out, exist_ok=True)
+    names = [os.path.basename(s).split("=", 1)[1] for s in scenarios]
+    mons = [monitor(os.path.join(s, "SIPPOLA_monitor.csv")) for s in scenarios]
+    gas = [monitor(os.path.join(s, "SIPPOLA_gas_monitor.csv")) for s in scenarios]
+    snaps = [snapshots(s) for s in scenarios]
+    summary = []
+
+    def lines(key, ylabel, file, scale=1.0):
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for name, m in zip(names, mons):
+            if key in m:
+                ax.plot(m["time"], m[key] * scale, label=name)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(ylabel)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, file), dpi=120)
+        plt.close(fig)
+
+    lines("charge_mean", "mean particle charge (pC)", "charge_vs_time.png", 1e12)
+    lines("fes_over_weight_mean", "mean |F_es| / (m g)", "fes_over_weight.png")
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for name, m in zip(names, mons):
+        if name == "DIPOLE_LR" and "fes_sr_mean" in m:
+            ax.fill_between(m["time"], 0, m["fes_sr_mean"], alpha=0.5, label="short range |F_SR|")
+            ax.fill_between(m["time"], 0, m["fes_lr_mean"], alpha=0.5, label="long range |F_LR|")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("mean force (N)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "short_vs_long.png"), dpi=120)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(1, len(names), figsize=(3.2 * len(names), 6.4), sharey=True)
+    axes = np.atleast_1d(axes)
+    qmax = max((np.nanmax(np.abs(s[-1][3])) for s in snaps if s and s[-1][3] is not None), default=1.0) or 1.0
+    for ax, name, s in zip(axes, names, snaps):
+        if s:
+            t, _, x, q = s[-1]
+            sc = ax.scatter(x[:, 0] * 1e3, x[:, 1] * 1e3, c=(q if q is not None else np.zeros(len(x))) * 1e12, s=1,
+                            cmap="coolwarm", vmin=-qmax * 1e12, vmax=qmax * 1e12)
+            ax.set_title(f"{name}, t = {t:.3f} s")
+        ax.set_xlabel("x (mm)")
+        ax.set_aspect("equal")
+    axes[0].set_ylabel("y (mm)")
+    fig.colorbar(sc, ax=axes.tolist(), label="charge (pC)")
+    fig.savefig(os.path.join(out, "snapshots.png"), dpi=120)
+    plt.close(fig)
+
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
+    layers = {}
+    for name, s in zip(names, snaps):
+        t, near, held = wall_layer(s)
+        layers[name] = (near, held)
+        a1.plot(t, near, label=name)
+        a2.plot(t, held, label=name)
+    a1.set_ylabel("within 1 d of a side wall")
+    a2.set_ylabel(f"of those, held > {HOLD * 1e3:.0f} ms")
+    a2.set_xlabel("time (s)")
+    a1.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "wall_layer.png"), dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for name, g in zip(names, gas):
+        if "pressure_drop_faces_pa" in g:
+            ax.plot(g["time"], g["pressure_drop_faces_pa"], label=name)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("bed pressure drop (Pa)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "pressure_drop.png"), dpi=120)
+    plt.close(fig)
+
+    # The numbers of the README's table: the last quarter of each run (plateau values).
+    with open(os.path.join(out, "sippola_summary.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["model", "end_time_s", "charge_mean_pC", "fes_over_weight", "fes_sr_mean_N", "fes_lr_mean_N",
+                    "wall_fraction", "wall_held_fraction", "pressure_drop_pa"])
+        for name, m, g in zip(names, mons, gas):
+            if "time" not in m or len(m["time"]) == 0:
+                continue
+            tail = m["time"] >= 0.75 * m["time"][-1]
+            gtail = g["time"] >= 0.75 * g["time"][-1] if "time" in g else None
+            near, held = layers.get(name, (np.array([np.nan]), np.array([np.nan])))
+            row = [name, m["time"][-1], np.nanmean(m["charge_mean"][tail]) * 1e12, np.nanmean(m["fes_over_weight_mean"][tail]),
+                   np.nanmean(m["fes_sr_mean"][tail]), np.nanmean(m["fes_lr_mean"][tail]) if "fes_lr_mean" in m else np.nan,
+                   near[-1] if len(near) else np.nan, held[-1] if len(held) else np.nan,
+                   np.nanmean(g["pressure_drop_faces_pa"][gtail]) if gtail is not None else np.nan]
+            w.writerow([row[0]] + [f"{v:.4g}" for v in row[1:]])
+            summary.append(row)
+    for row in summary:
+        print(", ".join([row[0]] + [f"{v:.4g}" for v in row[1:]]))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "batch")
