@@ -76,11 +76,11 @@ double BenchDem::kinetic_energy() const {
   return e;
 }
 
-std::uint64_t BenchDem::state_hash() const {
+std::uint64_t state_hash(const des::ParticleStore& store) {
   // FNV-1a over the bytes of position, velocity and angular velocity, particle by particle in
   // id order (so that the storage order does not matter): equal hashes, equal trajectories.
-  const std::size_t n = store_.size();
-  const std::int64_t* id = store_.integer(Int::Id);
+  const std::size_t n = store.size();
+  const std::int64_t* id = store.integer(Int::Id);
   std::vector<std::size_t> at(n);
   for (std::size_t i = 0; i < n; ++i) at[static_cast<std::size_t>(id[i] - 1)] = i;
   const Real columns[] = {Real::X, Real::Y, Real::Z, Real::VX, Real::VY, Real::VZ, Real::WX, Real::WY, Real::WZ};
@@ -88,7 +88,7 @@ std::uint64_t BenchDem::state_hash() const {
   for (std::size_t k = 0; k < n; ++k)
     for (Real col : columns) {
       std::uint64_t bits;
-      std::memcpy(&bits, store_.real(col) + at[k], sizeof bits);
+      std::memcpy(&bits, store.real(col) + at[k], sizeof bits);
       for (int byte = 0; byte < 8; ++byte) {
         h ^= (bits >> (8 * byte)) & 0xffu;
         h *= 1099511628211ull;
@@ -96,6 +96,8 @@ std::uint64_t BenchDem::state_hash() const {
     }
   return h;
 }
+
+std::uint64_t BenchDem::state_hash() const { return bench::state_hash(store_); }
 
 void BenchDem::rebuild_wall_candidates() {
   const std::int64_t* id = store_.integer(Int::Id);

@@ -49,6 +49,9 @@ enum class LoopShape { Blocked, Rowwise, Separate };
 
 struct Columns;
 
+// Of x, v, w in id order (ids 1..N): equal for equal trajectories, whatever the storage order.
+std::uint64_t state_hash(const des::ParticleStore& store);
+
 class BenchDem {
  public:
   BenchDem(des::ParticleStore& store, const des::SearchBox& box, des::NeighborList::Settings settings,

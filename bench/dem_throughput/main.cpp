@@ -287,6 +287,7 @@ Run run_solver(const tb::PackingSpec& spec, const Options& o) {
   const des::ParticleStore& store = solver.particles();
   run.store_bytes = store.bytes_per_particle() * store.size();
   run.ke_end = solver.kinetic_energy();
+  run.state_hash = tb::state_hash(store);
   const double* z = store.real(des::Real::Z);
   for (std::size_t i = 0; i < store.size(); ++i) run.finite = run.finite && std::isfinite(z[i]);
   return run;
