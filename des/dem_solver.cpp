@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "des/contact/contact_force.h"
 
 namespace tribofix::des {
+
+namespace {
+constexpr std::size_t kBlock = 256;  // particles per block of the sweep: their data stays in L1/L2
+}  // namespace
 
 using contact::ContactGeometry;
 using contact::Vec3;
@@ -21,9 +26,15 @@ DemSolver::DemSolver(ParticleStore particles, Domain domain, contact::ContactTab
       domain_(std::move(domain)),
       table_(std::move(table)),
       settings_(settings),
-      neighbors_(NeighborList::Settings{settings.skin, settings.neighbor_interval, 20}) {
+      neighbors_(NeighborList::Settings{settings.skin, settings.neighbor_interval, settings.sort_interval}) {
   spring_payload_ = neighbors_.add_pair_payload(3);
   state_payload_ = neighbors_.add_pair_payload(2);
+  // One model for every phase pair (the deck has one DES_COLL_MODEL) lets the sweep inline it.
+  const int phases = table_.phases();
+  bool uniform = phases >= 1;
+  for (int a = 1; a <= phases && uniform; ++a)
+    for (int b = a; b <= phases && uniform; ++b) uniform = table_.pair(a, b).model == table_.pair(1, 1).model;
+  if (uniform) kernel_ = table_.pair(1, 1).model == contact::ContactModel::Hertz ? Kernel::Hertz : Kernel::Lsd;
 }
 
 double DemSolver::kinetic_energy() const {
@@ -57,6 +68,7 @@ void DemSolver::prepare(bool restored) {
   escape_flags_.reserve(particles_.size());
   events_.reserve(particles_.size() * 4);
   neighbors_.build(particles_, domain_.search_box());
+  refresh_list_cache();
   prepared_ = true;
   if (settings_.integrator == Integrator::VelocityVerlet && !restored) {
     // The first kick needs forces: evaluate them once without advancing springs (dt = 0), and
@@ -128,29 +140,110 @@ tfx_contact_event make_event(int kind, int wall, std::int64_t i_id, std::int64_t
 
 }  // namespace
 
-void DemSolver::pair_forces(double dt, bool events) {
-  View p(particles_);
-  const contact::PairContact* single_phase = table_.phases() == 1 ? &table_.pair(1, 1) : nullptr;
+// ---- the list-derived arrays of the sweep ----
+
+void DemSolver::refresh_list_cache() {
   const auto offsets = neighbors_.offsets();
   const auto partners = neighbors_.partners();
+  const std::size_t pairs = neighbors_.pair_count();
+  const std::size_t n = offsets.empty() ? 0 : offsets.size() - 1;
+  if (cached_builds_ != neighbors_.stats().builds) {
+    slot_row_.resize(pairs);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) slot_row_[s] = static_cast<std::uint32_t>(i);
+    // Rows list their partners in increasing index, so a row's last partner is its farthest.
+    block_reach_.clear();
+    std::size_t widest = 1;
+    for (std::size_t b0 = 0; b0 < n; b0 += kBlock) {
+      const std::size_t b1 = std::min(n, b0 + kBlock);
+      std::size_t reach = b1;
+      for (std::size_t i = b0; i < b1; ++i)
+        if (offsets[i + 1] > offsets[i]) reach = std::max<std::size_t>(reach, partners[offsets[i + 1] - 1] + 1);
+      block_reach_.push_back(static_cast<std::uint32_t>(reach));
+      widest = std::max<std::size_t>(widest, offsets[b1] - offsets[b0]);
+    }
+    hits_.resize(widest);
+    cached_builds_ = neighbors_.stats().builds;
+  }
+  // Every advance: the state payload may have been written from outside (restart, prepare).
+  const double* state = neighbors_.payload(state_payload_);
+  touched_.resize(pairs);
+  for (std::size_t s = 0; s < pairs; ++s) touched_[s] = state[2 * s] != 0.0;
+}
+
+// ---- particle pairs ----
+//
+// The half list is swept in blocks of kBlock particles (rows). Per block, a branch-free pass over
+// its slots keeps the pairs that touch or touched at the last substep (~15 % in a dense bed), then
+// those pairs get their contact law, in slot order: so forces accumulate in the same order as a
+// plain row-by-row loop and the results are the same bits.
+//
+// Fused (no contact events, usr1_des idle): after its pairs, the block's walls, integration and a
+// cheap escape/NaN test. Exact because row i holds only pairs (i, j > i): once the rows up to the
+// end of the block are done, no later row touches the block's particles, so they can move, while
+// still in cache, without a later force seeing the new state. The accumulators of a particle are
+// zeroed just before the first block whose pairs reach it (block_reach_), instead of in a
+// separate pass over all particles; they keep the substep's forces after it, as the integrators
+// promise (velocity Verlet and restarts read them).
+
+namespace {
+
+// The test pass keeps slightly more than pair_geometry accepts (rounding of the two evaluations
+// may differ when the compiler contracts one into FMAs): pair_geometry has the last word.
+constexpr double kTestSlack = 1.0 + 1e-9;
+
+}  // namespace
+
+template <DemSolver::Kernel K, bool Events, bool Fused>
+void DemSolver::sweep(double dt, const PostForceUpdate* update) {
+  View p(particles_);
+  const contact::PairContact* single_phase = table_.phases() == 1 ? &table_.pair(1, 1) : nullptr;
+  const std::uint32_t* offsets = neighbors_.offsets().data();
+  const std::uint32_t* partners = neighbors_.partners().data();
+  const std::uint32_t* row = slot_row_.data();
   double* spring = neighbors_.payload(spring_payload_);
   double* state = neighbors_.payload(state_payload_);
+  std::uint8_t* touched = touched_.data();
+  std::uint32_t* hits = hits_.data();
   const std::size_t n = particles_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 xi = p.pos(i);
-    const double ri = p.r[i];
-    for (std::uint32_t slot = offsets[i]; slot < offsets[i + 1]; ++slot) {
-      const std::size_t j = partners[slot];
-      ContactGeometry g;
+  std::size_t zeroed = 0;  // Fused: the accumulators of [0, zeroed) are cleared for this substep
+  std::size_t contacts = 0;
+  double max_ratio = max_ratio_step_;  // in locals: the force stores could alias the members
+  std::int64_t max_ids[2] = {max_ratio_ids_[0], max_ratio_ids_[1]};
+  for (std::size_t b0 = 0, block = 0; b0 < n; b0 += kBlock, ++block) {
+    const std::size_t b1 = std::min(n, b0 + kBlock);
+    if constexpr (Fused) {
+      const std::size_t reach = block_reach_[block];
+      if (reach > zeroed) {
+        for (double* f : {p.fx, p.fy, p.fz, p.tx, p.ty, p.tz}) std::fill(f + zeroed, f + reach, 0.0);
+        zeroed = reach;
+      }
+    }
+    const std::uint32_t s0 = offsets[b0], s1 = offsets[b1];
+    std::size_t found = 0;
+    for (std::uint32_t s = s0; s < s1; ++s) {
+      const std::size_t i = row[s], j = partners[s];
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double reach = p.r[i] + p.r[j];
+      const bool near = dx * dx + dy * dy + dz * dz < reach * reach * kTestSlack;
+      hits[found] = s;  // kept when found moves on: no branch on the (unpredictable) test
+      found += static_cast<std::size_t>(near | (touched[s] != 0));
+    }
+    for (std::size_t k = 0; k < found; ++k) {
+      const std::uint32_t slot = hits[k];
+      const std::size_t i = row[slot], j = partners[slot];
+      const double ri = p.r[i];
       double* st = state + 2 * static_cast<std::size_t>(slot);
-      if (!contact::pair_geometry(ri, p.r[j], p.pos(j) - xi, g)) {
-        if (st[0] != 0.0) {  // the contact ended: its history goes with it
-          if (events)
+      double* sp = spring + 3 * static_cast<std::size_t>(slot);
+      ContactGeometry g;
+      if (!contact::pair_geometry(ri, p.r[j], p.pos(j) - p.pos(i), g)) {
+        if (touched[slot]) {  // the contact ended: its history goes with it
+          if constexpr (Events)
             events_.push_back(make_event(TFX_CONTACT_END, 0, p.id[i], p.id[j], i, j, 0.0, st[1], Vec3{}, Vec3{}));
           st[0] = 0.0;
           st[1] = 0.0;
-          double* sp = spring + 3 * static_cast<std::size_t>(slot);
           sp[0] = sp[1] = sp[2] = 0.0;
+          touched[slot] = 0;
         }
         continue;
       }
@@ -159,33 +252,76 @@ void DemSolver::pair_forces(double dt, bool events) {
       const double m_eff = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
       const auto& params =
           single_phase ? *single_phase : table_.pair(static_cast<int>(p.phase[i]), static_cast<int>(p.phase[j]));
-      const contact::ContactForce cf =
-          contact::contact_force(params, g, m_eff, vc, wi, wj, dt, spring + 3 * static_cast<std::size_t>(slot));
+      contact::ContactForce cf;
+      if constexpr (K == Kernel::Hertz)
+        cf = contact::contact_force_model<contact::ContactModel::Hertz>(params, g, m_eff, vc, wi, wj, dt, sp);
+      else if constexpr (K == Kernel::Lsd)
+        cf = contact::contact_force_model<contact::ContactModel::LinearSpringDashpot>(params, g, m_eff, vc, wi, wj,
+                                                                                      dt, sp);
+      else
+        cf = contact::contact_force(params, g, m_eff, vc, wi, wj, dt, sp);
       p.add_force(i, cf.force);
       p.add_force(j, -cf.force);
       p.add_torque(i, cf.torque_i);
       p.add_torque(j, cf.torque_j);
-      ++stats_.contacts;
+      ++contacts;
       const double ratio = g.overlap / std::min(ri, p.r[j]);
-      if (ratio > max_ratio_step_) {
-        max_ratio_step_ = ratio;
-        max_ratio_ids_[0] = p.id[i];
-        max_ratio_ids_[1] = p.id[j];
+      if (ratio > max_ratio) {
+        max_ratio = ratio;
+        max_ids[0] = p.id[i];
+        max_ids[1] = p.id[j];
       }
       const bool began = st[0] == 0.0;
       st[0] = 1.0;
       st[1] = std::max(st[1], g.overlap);
-      if (events)
+      touched[slot] = 1;
+      if constexpr (Events)
         events_.push_back(make_event(began ? TFX_CONTACT_BEGIN : TFX_CONTACT_ONGOING, 0, p.id[i], p.id[j], i, j,
                                      g.overlap, st[1], g.n, vc));
     }
+    if constexpr (Fused) {
+      max_ratio_step_ = max_ratio;  // the walls of the block compare against the pairs' maximum
+      max_ratio_ids_[0] = max_ids[0];
+      max_ratio_ids_[1] = max_ids[1];
+      wall_forces(b0, b1, dt, false);
+      max_ratio = max_ratio_step_;
+      max_ids[0] = max_ratio_ids_[0];
+      max_ids[1] = max_ratio_ids_[1];
+      update->apply(b0, b1);
+      block_ok_ = inside_and_finite(b0, b1) && block_ok_;
+    }
+  }
+  max_ratio_step_ = max_ratio;
+  max_ratio_ids_[0] = max_ids[0];
+  max_ratio_ids_[1] = max_ids[1];
+  stats_.contacts += contacts;
+}
+
+void DemSolver::pair_sweep(double dt, bool events, const PostForceUpdate* update) {
+  switch (kernel_) {
+    case Kernel::Hertz:
+      if (update) return sweep<Kernel::Hertz, false, true>(dt, update);
+      if (events) return sweep<Kernel::Hertz, true, false>(dt, update);
+      return sweep<Kernel::Hertz, false, false>(dt, update);
+    case Kernel::Lsd:
+      if (update) return sweep<Kernel::Lsd, false, true>(dt, update);
+      if (events) return sweep<Kernel::Lsd, true, false>(dt, update);
+      return sweep<Kernel::Lsd, false, false>(dt, update);
+    case Kernel::PerPair:
+      if (update) return sweep<Kernel::PerPair, false, true>(dt, update);
+      if (events) return sweep<Kernel::PerPair, true, false>(dt, update);
+      return sweep<Kernel::PerPair, false, false>(dt, update);
   }
 }
 
-void DemSolver::wall_forces(double dt, bool events) {
+// ---- walls ----
+//
+// All wall contacts of the particles [begin, end): the whole range in the unfused step, one
+// block at a time in the fused one (same per-particle order either way: pairs, then walls by axis).
+void DemSolver::wall_forces(std::size_t begin, std::size_t end, double dt, bool events) {
   if (domain_.walls.empty()) return;
+  if (wall_hits_.size() < end - begin) wall_hits_.resize(end - begin);  // once: capacity is kept
   View p(particles_);
-  const std::size_t n = particles_.size();
   for (std::size_t a = 0; a < 3; ++a) {
     // The walls of axis a (lower first); a particle can only touch the one on its side of the
     // box centre, which owns the axis's spring columns.
@@ -200,7 +336,21 @@ void DemSolver::wall_forces(double dt, bool events) {
     double* sz = particles_.column(wall_spring_col_[a] + 2);
     double* st = particles_.column(wall_state_col_[a]);
     const double* coord = a == 0 ? p.x : a == 1 ? p.y : p.z;
-    for (std::size_t i = 0; i < n; ++i) {
+    // Most particles touch no wall and had no contact: a branch-free pass keeps the others. Its
+    // distance is the one below (a missing wall is infinitely far); NaN coordinates are kept.
+    constexpr double kFar = -std::numeric_limits<double>::infinity();
+    const double lo_in = lower ? lower->inward : 1.0, lo_at = lower ? lower->position : kFar;
+    const double up_in = upper ? upper->inward : 1.0, up_at = upper ? upper->position : kFar;
+    std::uint32_t* hits = wall_hits_.data();
+    std::size_t found = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double c = coord[i];
+      const double distance = c < middle ? lo_in * (c - lo_at) : up_in * (c - up_at);
+      hits[found] = static_cast<std::uint32_t>(i);
+      found += static_cast<std::size_t>(!(distance >= p.r[i]) | (st[i] != 0.0));
+    }
+    for (std::size_t k = 0; k < found; ++k) {
+      const std::size_t i = hits[k];
       const Wall* wall = coord[i] < middle ? lower : upper;
       ContactGeometry g;
       Vec3 to_wall{};
@@ -250,13 +400,42 @@ void DemSolver::compute_forces(double dt, bool deliver_events) {
   for (Real c : {Real::FX, Real::FY, Real::FZ, Real::TX, Real::TY, Real::TZ}) std::fill_n(particles_.real(c), n, 0.0);
   stats_.contacts = 0;
   events_.clear();
-  pair_forces(dt, deliver_events);
-  wall_forces(dt, deliver_events);
+  pair_sweep(dt, deliver_events, nullptr);
+  wall_forces(0, n, dt, deliver_events);
+}
+
+// True when every particle of [begin, end) is inside the box with a finite position and velocity:
+// branch-free, so that it vectorises; check_particles() does the detailed work when it is false.
+bool DemSolver::inside_and_finite(std::size_t begin, std::size_t end) const {
+  const ParticleStore& s = particles_;
+  const double *x = s.real(Real::X), *y = s.real(Real::Y), *z = s.real(Real::Z);
+  const double *vx = s.real(Real::VX), *vy = s.real(Real::VY), *vz = s.real(Real::VZ);
+  const double x0 = domain_.lo[0], y0 = domain_.lo[1], z0 = domain_.lo[2];
+  const double x1 = domain_.hi[0], y1 = domain_.hi[1], z1 = domain_.hi[2];
+  // A count in a double of the failed tests (not bools or a branch): this form vectorises.
+  // v - v is 0 for finite v, NaN for NaN and infinities; NaN fails every comparison.
+  double failed = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
+    failed += x[i] >= x0 ? 0.0 : 1.0;
+    failed += x[i] <= x1 ? 0.0 : 1.0;
+    failed += y[i] >= y0 ? 0.0 : 1.0;
+    failed += y[i] <= y1 ? 0.0 : 1.0;
+    failed += z[i] >= z0 ? 0.0 : 1.0;
+    failed += z[i] <= z1 ? 0.0 : 1.0;
+    failed += x[i] - x[i] == 0.0 ? 0.0 : 1.0;
+    failed += y[i] - y[i] == 0.0 ? 0.0 : 1.0;
+    failed += z[i] - z[i] == 0.0 ? 0.0 : 1.0;
+    failed += vx[i] - vx[i] == 0.0 ? 0.0 : 1.0;
+    failed += vy[i] - vy[i] == 0.0 ? 0.0 : 1.0;
+    failed += vz[i] - vz[i] == 0.0 ? 0.0 : 1.0;
+  }
+  return failed == 0.0;
 }
 
 bool DemSolver::check_particles(double time) {
-  View p(particles_);
   const std::size_t n = particles_.size();
+  if (inside_and_finite(0, n)) return true;  // the usual case, without the per-particle branches
+  View p(particles_);
   std::size_t escaped = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.z[i]) || !std::isfinite(p.vx[i]) ||
@@ -295,6 +474,10 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
   const long substeps = std::max(1L, static_cast<long>(std::ceil(dt / settings_.dtsolid * (1.0 - 1e-12))));
   const bool events = hooks.wants_contact_events();
   if (!hooks.call(DesCallPoint::Usr0, t, settings_.dtsolid)) return false;
+  // Without events and with an idle usr1_des nothing looks at the particles between the forces
+  // and the integration: integrate inside the sweep (see sweep()).
+  const bool fused = !events && !hooks.acts_at(DesCallPoint::Usr1);
+  refresh_list_cache();
   double time = t;
   for (long s = 0; s < substeps; ++s) {
     // The last substep is shortened so that the DEM lands exactly on t + dt (MFIX).
@@ -303,20 +486,24 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
     // either way the list is checked at the positions the forces are computed at.
     if (settings_.integrator == Integrator::VelocityVerlet) verlet_kick_drift(particles_, h, gravity);
     neighbors_.update(particles_, domain_.search_box(), stats_.substeps);
-    compute_forces(h, events);
-    if (events && !events_.empty() && !hooks.contact_events(events_)) return false;
-    if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
-    switch (settings_.integrator) {
-      case Integrator::Euler: integrate_euler(particles_, h, gravity); break;
-      case Integrator::AdamsBashforth:
-        integrate_adams_bashforth(particles_, h, gravity, first_ab2_step_);
-        first_ab2_step_ = false;
-        break;
-      case Integrator::VelocityVerlet: verlet_kick(particles_, h, gravity); break;
+    if (neighbors_.stats().builds != cached_builds_) refresh_list_cache();
+    if (fused) {
+      stats_.contacts = 0;
+      events_.clear();
+      block_ok_ = true;
+      const PostForceUpdate update(particles_, settings_.integrator, h, gravity, first_ab2_step_);
+      pair_sweep(h, false, &update);
+      if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
+    } else {
+      compute_forces(h, events);
+      if (events && !events_.empty() && !hooks.contact_events(events_)) return false;
+      if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
+      PostForceUpdate(particles_, settings_.integrator, h, gravity, first_ab2_step_).apply(0, particles_.size());
     }
+    first_ab2_step_ = false;
     time += h;
     ++stats_.substeps;
-    if (!check_particles(time)) return false;
+    if (!(fused && block_ok_) && !check_particles(time)) return false;
     if (!hooks.call(DesCallPoint::Usr2, time, h)) return false;
   }
   stats_.max_overlap_ratio = max_ratio_step_;

@@ -31,6 +31,10 @@ class DesHooks {
   virtual bool call(DesCallPoint point, double des_time, double dtsolid) = 0;
   virtual bool wants_contact_events() const = 0;
   virtual bool contact_events(std::span<const tfx_contact_event> events) = 0;
+  // False when call(point) does nothing with the particles (no module hooks there). With
+  // usr1_des idle and no contact events wanted, the DEM integrates each block of particles
+  // inside its force sweep, before the (still made) usr1_des call.
+  virtual bool acts_at(DesCallPoint /*point*/) const { return true; }
 };
 
 struct DemSettings {
@@ -39,6 +43,7 @@ struct DemSettings {
   double collision_time = 0.0;        // s, for messages
   double skin = 0.0;                  // m, neighbour skin
   long neighbor_interval = 0;         // NEIGHBOR_SEARCH_N as a maximum interval; 0 = displacement only
+  long sort_interval = 20;            // re-sort the particles by cell every n neighbour rebuilds; 0 = never
   double overlap_warn = 0.10;         // fraction of the smaller radius: warning
   double overlap_abort = 0.50;        // fraction of the smaller radius: the run stops
 };
@@ -83,9 +88,16 @@ class DemSolver {
 
  private:
   void compute_forces(double dt, bool deliver_events);
-  void pair_forces(double dt, bool events);
-  void wall_forces(double dt, bool events);
+  // The particle-pair sweep in blocks of particles; with Fused, also the walls, the integration
+  // and the escape/NaN pre-check of each block (see dem_solver.cpp).
+  enum class Kernel { Hertz, Lsd, PerPair };  // the contact model, fixed at compile time when uniform
+  template <Kernel K, bool Events, bool Fused>
+  void sweep(double dt, const PostForceUpdate* update);
+  void pair_sweep(double dt, bool events, const PostForceUpdate* update);
+  void wall_forces(std::size_t begin, std::size_t end, double dt, bool events);
+  bool inside_and_finite(std::size_t begin, std::size_t end) const;
   bool check_particles(double time);
+  void refresh_list_cache();
 
   ParticleStore particles_;
   Domain domain_;
@@ -97,9 +109,21 @@ class DemSolver {
   std::size_t state_payload_ = 0;
   std::array<std::size_t, 3> wall_spring_col_{};    // first of 3 columns per axis
   std::array<std::size_t, 3> wall_state_col_{};     // max overlap per axis (0 = no contact)
+  Kernel kernel_ = Kernel::PerPair;
   bool first_ab2_step_ = true;
   bool prepared_ = false;
   std::vector<tfx_contact_event> events_;
+  // Derived from the neighbour list (refreshed after each build and at each advance): the row of
+  // each slot, a byte per slot that mirrors "in contact" of the state payload (so the sweep does
+  // not read 16 bytes of state for the ~90 % of pairs that do not touch), the touching slots of
+  // the current block, and per block the end of the particles its pairs reach.
+  long cached_builds_ = -1;
+  std::vector<std::uint32_t> slot_row_;
+  std::vector<std::uint8_t> touched_;
+  std::vector<std::uint32_t> hits_;
+  std::vector<std::uint32_t> block_reach_;
+  std::vector<std::uint32_t> wall_hits_;  // wall candidates of one axis in wall_forces()
+  bool block_ok_ = true;  // fused sweep: every particle integrated so far is inside and finite
   std::vector<std::uint8_t> escape_flags_;
   std::vector<std::string> warnings_;
   std::string failure_;

@@ -16,25 +16,63 @@ struct Columns {
 
 constexpr const char* kPrevious[6] = {"ab2_ax", "ab2_ay", "ab2_az", "ab2_alphax", "ab2_alphay", "ab2_alphaz"};
 
+// The kernels take restrict pointers: the columns never overlap, and without the promise the
+// compiler cannot vectorise loops over this many arrays. Each does the arithmetic of one
+// particle in a fixed order, so ranges and vector widths do not change the bits.
+
 // v += h a, with a = F/m + g and alpha = T/I.
-void kick(Columns& c, std::size_t n, double h, const std::array<double, 3>& g) {
+void kick(std::size_t n, double* __restrict vx, double* __restrict vy, double* __restrict vz, double* __restrict wx,
+          double* __restrict wy, double* __restrict wz, const double* __restrict fx, const double* __restrict fy,
+          const double* __restrict fz, const double* __restrict tx, const double* __restrict ty,
+          const double* __restrict tz, const double* __restrict im, const double* __restrict ii, double h,
+          double gx, double gy, double gz) {
   for (std::size_t i = 0; i < n; ++i) {
-    c.vx[i] += h * (c.fx[i] * c.inv_m[i] + g[0]);
-    c.vy[i] += h * (c.fy[i] * c.inv_m[i] + g[1]);
-    c.vz[i] += h * (c.fz[i] * c.inv_m[i] + g[2]);
-    c.wx[i] += h * c.tx[i] * c.inv_i[i];
-    c.wy[i] += h * c.ty[i] * c.inv_i[i];
-    c.wz[i] += h * c.tz[i] * c.inv_i[i];
+    vx[i] += h * (fx[i] * im[i] + gx);
+    vy[i] += h * (fy[i] * im[i] + gy);
+    vz[i] += h * (fz[i] * im[i] + gz);
+    wx[i] += h * tx[i] * ii[i];
+    wy[i] += h * ty[i] * ii[i];
+    wz[i] += h * tz[i] * ii[i];
   }
 }
 
-void drift(Columns& c, std::size_t n, double h) {
+void drift(std::size_t n, double* __restrict x, double* __restrict y, double* __restrict z,
+           const double* __restrict vx, const double* __restrict vy, const double* __restrict vz, double h) {
   for (std::size_t i = 0; i < n; ++i) {
-    c.x[i] += h * c.vx[i];
-    c.y[i] += h * c.vy[i];
-    c.z[i] += h * c.vz[i];
+    x[i] += h * vx[i];
+    y[i] += h * vy[i];
+    z[i] += h * vz[i];
   }
 }
+
+// Semi-implicit Euler: the kick, then the drift with the new velocity (one pass).
+void euler(std::size_t n, double* __restrict x, double* __restrict y, double* __restrict z, double* __restrict vx,
+           double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
+           double* __restrict wz, const double* __restrict fx, const double* __restrict fy,
+           const double* __restrict fz, const double* __restrict tx, const double* __restrict ty,
+           const double* __restrict tz, const double* __restrict im, const double* __restrict ii, double h, double gx,
+           double gy, double gz) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ux = vx[i] + h * (fx[i] * im[i] + gx);
+    const double uy = vy[i] + h * (fy[i] * im[i] + gy);
+    const double uz = vz[i] + h * (fz[i] * im[i] + gz);
+    vx[i] = ux;
+    vy[i] = uy;
+    vz[i] = uz;
+    x[i] += h * ux;
+    y[i] += h * uy;
+    z[i] += h * uz;
+    wx[i] += h * tx[i] * ii[i];
+    wy[i] += h * ty[i] * ii[i];
+    wz[i] += h * tz[i] * ii[i];
+  }
+}
+
+void kick(Columns& c, std::size_t n, double h, const std::array<double, 3>& g) {
+  kick(n, c.vx, c.vy, c.vz, c.wx, c.wy, c.wz, c.fx, c.fy, c.fz, c.tx, c.ty, c.tz, c.inv_m, c.inv_i, h, g[0], g[1], g[2]);
+}
+
+void drift(Columns& c, std::size_t n, double h) { drift(n, c.x, c.y, c.z, c.vx, c.vy, c.vz, h); }
 
 }  // namespace
 
@@ -44,33 +82,12 @@ void add_integrator_columns(ParticleStore& store, Integrator integrator) {
 }
 
 void integrate_euler(ParticleStore& store, double dt, const std::array<double, 3>& gravity) {
-  Columns c(store);
-  kick(c, store.size(), dt, gravity);
-  drift(c, store.size(), dt);
+  PostForceUpdate(store, Integrator::Euler, dt, gravity, false).apply(0, store.size());
 }
 
 void integrate_adams_bashforth(ParticleStore& store, double dt, const std::array<double, 3>& gravity,
                                bool first_step) {
-  Columns c(store);
-  double* prev[6];
-  for (std::size_t k = 0; k < 6; ++k) prev[k] = store.column(*store.find_column(kPrevious[k]));
-  const std::size_t n = store.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a[6] = {c.fx[i] * c.inv_m[i] + gravity[0], c.fy[i] * c.inv_m[i] + gravity[1],
-                         c.fz[i] * c.inv_m[i] + gravity[2], c.tx[i] * c.inv_i[i],
-                         c.ty[i] * c.inv_i[i],             c.tz[i] * c.inv_i[i]};
-    double* v[3] = {&c.vx[i], &c.vy[i], &c.vz[i]};
-    double* w[3] = {&c.wx[i], &c.wy[i], &c.wz[i]};
-    double* x[3] = {&c.x[i], &c.y[i], &c.z[i]};
-    for (std::size_t d = 0; d < 3; ++d) {
-      const double v0 = *v[d];
-      const double dv = first_step ? dt * a[d] : 0.5 * dt * (3.0 * a[d] - prev[d][i]);
-      *v[d] = v0 + dv;
-      *x[d] += first_step ? dt * *v[d] : 0.5 * dt * (v0 + *v[d]);  // MFIX: Euler first, then trapezoid
-      *w[d] += first_step ? dt * a[3 + d] : 0.5 * dt * (3.0 * a[3 + d] - prev[3 + d][i]);
-    }
-    for (std::size_t k = 0; k < 6; ++k) prev[k][i] = a[k];
-  }
+  PostForceUpdate(store, Integrator::AdamsBashforth, dt, gravity, first_step).apply(0, store.size());
 }
 
 void verlet_kick_drift(ParticleStore& store, double dt, const std::array<double, 3>& gravity) {
@@ -80,8 +97,52 @@ void verlet_kick_drift(ParticleStore& store, double dt, const std::array<double,
 }
 
 void verlet_kick(ParticleStore& store, double dt, const std::array<double, 3>& gravity) {
-  Columns c(store);
-  kick(c, store.size(), 0.5 * dt, gravity);
+  PostForceUpdate(store, Integrator::VelocityVerlet, dt, gravity, false).apply(0, store.size());
+}
+
+PostForceUpdate::PostForceUpdate(ParticleStore& store, Integrator integrator, double dt,
+                                 const std::array<double, 3>& gravity, bool first_ab2_step)
+    : integrator_(integrator), dt_(dt), gravity_(gravity), first_ab2_step_(first_ab2_step) {
+  const Columns c(store);
+  x_ = c.x, y_ = c.y, z_ = c.z, vx_ = c.vx, vy_ = c.vy, vz_ = c.vz, wx_ = c.wx, wy_ = c.wy, wz_ = c.wz;
+  fx_ = c.fx, fy_ = c.fy, fz_ = c.fz, tx_ = c.tx, ty_ = c.ty, tz_ = c.tz, inv_m_ = c.inv_m, inv_i_ = c.inv_i;
+  if (integrator == Integrator::AdamsBashforth)
+    for (std::size_t k = 0; k < 6; ++k) previous_[k] = store.column(*store.find_column(kPrevious[k]));
+}
+
+void PostForceUpdate::apply(std::size_t begin, std::size_t end) const {
+  if (end <= begin) return;
+  const std::size_t n = end - begin, b = begin;
+  const double gx = gravity_[0], gy = gravity_[1], gz = gravity_[2];
+  switch (integrator_) {
+    case Integrator::Euler:
+      euler(n, x_ + b, y_ + b, z_ + b, vx_ + b, vy_ + b, vz_ + b, wx_ + b, wy_ + b, wz_ + b, fx_ + b, fy_ + b, fz_ + b,
+            tx_ + b, ty_ + b, tz_ + b, inv_m_ + b, inv_i_ + b, dt_, gx, gy, gz);
+      return;
+    case Integrator::VelocityVerlet:
+      kick(n, vx_ + b, vy_ + b, vz_ + b, wx_ + b, wy_ + b, wz_ + b, fx_ + b, fy_ + b, fz_ + b, tx_ + b, ty_ + b,
+           tz_ + b, inv_m_ + b, inv_i_ + b, 0.5 * dt_, gx, gy, gz);
+      return;
+    case Integrator::AdamsBashforth: break;
+  }
+  const double dt = dt_;
+  const bool first_step = first_ab2_step_;
+  double* const* prev = previous_.data();
+  for (std::size_t i = begin; i < end; ++i) {
+    const double a[6] = {fx_[i] * inv_m_[i] + gx, fy_[i] * inv_m_[i] + gy, fz_[i] * inv_m_[i] + gz,
+                         tx_[i] * inv_i_[i],      ty_[i] * inv_i_[i],      tz_[i] * inv_i_[i]};
+    double* v[3] = {&vx_[i], &vy_[i], &vz_[i]};
+    double* w[3] = {&wx_[i], &wy_[i], &wz_[i]};
+    double* x[3] = {&x_[i], &y_[i], &z_[i]};
+    for (std::size_t d = 0; d < 3; ++d) {
+      const double v0 = *v[d];
+      const double dv = first_step ? dt * a[d] : 0.5 * dt * (3.0 * a[d] - prev[d][i]);
+      *v[d] = v0 + dv;
+      *x[d] += first_step ? dt * *v[d] : 0.5 * dt * (v0 + *v[d]);  // MFIX: Euler first, then trapezoid
+      *w[d] += first_step ? dt * a[3 + d] : 0.5 * dt * (3.0 * a[3 + d] - prev[3 + d][i]);
+    }
+    for (std::size_t k = 0; k < 6; ++k) prev[k][i] = a[k];
+  }
 }
 
 }  // namespace tribofix::des

@@ -32,4 +32,25 @@ void integrate_adams_bashforth(ParticleStore& store, double dt, const std::array
 void verlet_kick_drift(ParticleStore& store, double dt, const std::array<double, 3>& gravity);
 void verlet_kick(ParticleStore& store, double dt, const std::array<double, 3>& gravity);
 
+// The part of a substep that follows the forces (Euler, AB2: the whole update; velocity Verlet:
+// the second kick), applied to a range of particles with the columns looked up once, so that
+// the DEM can integrate each block of its force sweep while the block is in cache. Any split
+// into ranges gives the same bits as one call over all particles (the update is per particle).
+// Column pointers are taken at construction: build it after the last column change.
+class PostForceUpdate {
+ public:
+  PostForceUpdate(ParticleStore& store, Integrator integrator, double dt, const std::array<double, 3>& gravity,
+                  bool first_ab2_step);
+  void apply(std::size_t begin, std::size_t end) const;
+
+ private:
+  Integrator integrator_;
+  double dt_;
+  std::array<double, 3> gravity_;
+  bool first_ab2_step_;
+  double *x_, *y_, *z_, *vx_, *vy_, *vz_, *wx_, *wy_, *wz_;
+  const double *fx_, *fy_, *fz_, *tx_, *ty_, *tz_, *inv_m_, *inv_i_;
+  std::array<double*, 6> previous_{};  // AB2's previous accelerations
+};
+
 }  // namespace tribofix::des

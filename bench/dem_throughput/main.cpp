@@ -240,13 +240,15 @@ Run run_once(const tb::PackingSpec& spec, const Options& o, double* build_ms) {
 
 #ifndef TRIBOFIX_BENCH_NO_SOLVER
 // The product's DEM loop (des/dem_solver.h) on the same bed: Euler, the six box faces as walls
-// (the top one is far above the bed), no hooks, no contact events. Timed as one advance() of
+// (the top one is far above the bed), no hooks (idle: the solver fuses its integration into the
+// force sweep), no contact events. Timed as one advance() of
 // `steps` substeps, so the split between neighbours and forces is not available; the store it
 // holds includes its wall-history columns.
 struct NoHooks final : des::DesHooks {
   bool call(des::DesCallPoint, double, double) override { return true; }
   bool wants_contact_events() const override { return false; }
   bool contact_events(std::span<const tfx_contact_event>) override { return true; }
+  bool acts_at(des::DesCallPoint) const override { return false; }
 };
 
 Run run_solver(const tb::PackingSpec& spec, const Options& o) {

@@ -224,6 +224,7 @@ class DemStep final : public StepStage {
       return true;
     }
     bool wants_contact_events() const override { return services_.wants_contact_events(); }
+    bool acts_at(des::DesCallPoint) const override { return services_.has_modules(); }
     bool contact_events(std::span<const tfx_contact_event> events) override {
       return services_.deliver_contact_events(events.data(), events.size());
     }

@@ -185,6 +185,7 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
       return true;
     }
     bool wants_contact_events() const override { return wants_events_; }
+    bool has_modules() const override { return !modules_.empty(); }
     bool deliver_contact_events(const tfx_contact_event* events, std::size_t count) override {
       for (const auto& module : modules_) {
         if (!module->wants_contact_events()) continue;

@@ -21,6 +21,8 @@ class StageServices {
   // Calls one hook of every selected module; false when one failed (the run stops).
   virtual bool call_hooks(void (usr::Module::*hook)(tfx_context*)) = 0;
   virtual bool wants_contact_events() const = 0;
+  // False when no module is selected (every hook call does nothing): lets the DEM fuse its steps.
+  virtual bool has_modules() const { return true; }
   virtual bool deliver_contact_events(const tfx_contact_event* events, std::size_t count) = 0;
   virtual void log(int level, const std::string& message) = 0;
 };

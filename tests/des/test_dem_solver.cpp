@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <ostream>
 
 #include "des/contact/collision_time.h"
 #include "des/dem_solver.h"
@@ -209,4 +211,154 @@ TEST(DemSolver, EscapesAreCountedAndRemoved) {
   const auto warnings = dem.take_warnings();
   ASSERT_FALSE(warnings.empty());
   EXPECT_NE(warnings[0].find("particle 1 left the domain"), std::string::npos);
+}
+
+// ---- the fused step (integration inside the force sweep) against the plain one ----
+
+namespace {
+
+// Hooks that do nothing: idle ones say so (the solver then fuses), busy ones do not, and the
+// event ones also ask for contact events (the solver then keeps MFIX's separate passes).
+class QuietHooks final : public DesHooks {
+ public:
+  enum class Mode { Idle, Busy, Events };
+  explicit QuietHooks(Mode mode) : mode_(mode) {}
+  bool call(DesCallPoint, double, double) override { return true; }
+  bool wants_contact_events() const override { return mode_ == Mode::Events; }
+  bool contact_events(std::span<const tfx_contact_event> events) override {
+    delivered += static_cast<long>(events.size());
+    return true;
+  }
+  bool acts_at(DesCallPoint) const override { return mode_ != Mode::Idle; }
+  long delivered = 0;
+
+ private:
+  Mode mode_;
+};
+
+struct BedCase {
+  Integrator integrator;
+  bool hertz;
+  int phases;
+};
+
+std::ostream& operator<<(std::ostream& os, const BedCase& c) {
+  const char* names[] = {"Euler", "AB2", "Verlet"};
+  return os << names[static_cast<int>(c.integrator)] << (c.hertz ? " Hertz " : " LSD ") << c.phases << " phase(s)";
+}
+
+// A jittered, slightly compressed lattice of 1000 spheres (two sizes with two phases) thrown
+// around in a walled box with friction and rolling resistance: rebuilds, re-sorts (every
+// rebuild), wall contacts on every face, contacts beginning and ending, across blocks.
+DemSolver make_bed(const BedCase& c) {
+  ParticleStore store;
+  const double r = 0.5e-3, a = 0.999 * 2.0 * r;
+  unsigned seed = 12345u;
+  auto uniform = [&seed] {  // small LCG: the same bed on every platform
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<double>(seed >> 8) / 16777216.0 - 0.5;
+  };
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i) {
+        const int phase = c.phases == 2 && (i + j + k) % 3 == 0 ? 2 : 1;
+        const double radius = phase == 2 ? 0.9 * r : r;
+        const std::size_t p = store.add(r + a * i + 0.01 * r * uniform(), r + a * j + 0.01 * r * uniform(),
+                                        r + a * k + 0.01 * r * uniform(), radius, kDensity, phase);
+        store.real(Real::VX)[p] = 0.3 * uniform();
+        store.real(Real::VY)[p] = 0.3 * uniform();
+        store.real(Real::VZ)[p] = 0.3 * uniform();
+        store.real(Real::WZ)[p] = 50.0 * uniform();
+      }
+  auto law = [&](double e) {
+    return c.hertz ? contact::make_hertz(1e7, 0.3, 1e7, 0.3, e, 0.8, 0.5, 0.02)
+                   : contact::make_lsd(2e3, 2.0 / 7.0, 0.5, e, 0.5, 0.02);
+  };
+  std::vector<contact::PairContact> pairs{law(0.9)}, walls{law(0.8)};
+  if (c.phases == 2) {
+    pairs = {law(0.9), law(0.85), law(0.7)};
+    walls = {law(0.8), law(0.75)};
+  }
+  DemSettings settings;
+  settings.integrator = c.integrator;
+  settings.collision_time = 1e-5;
+  settings.dtsolid = c.hertz ? 2e-7 : 4e-7;
+  settings.skin = 0.1 * r;
+  settings.sort_interval = 1;
+  return DemSolver(std::move(store), Domain::box({0, 0, 0}, {10.2 * a, 10.5 * a, 12.0 * a}),
+                   contact::ContactTable(c.phases, pairs, walls), settings);
+}
+
+// Every real column (positions, velocities, forces, wall springs, AB2 state) and the pair
+// payloads, bit for bit.
+void expect_same_bits(DemSolver& a, DemSolver& b) {
+  ASSERT_EQ(a.particles().size(), b.particles().size());
+  ASSERT_EQ(a.particles().real_column_count(), b.particles().real_column_count());
+  const std::size_t n = a.particles().size();
+  for (std::size_t c = 0; c < a.particles().real_column_count(); ++c)
+    EXPECT_EQ(std::memcmp(a.particles().column(c), b.particles().column(c), n * sizeof(double)), 0)
+        << a.particles().real_column_name(c);
+  ASSERT_EQ(a.neighbors().pair_count(), b.neighbors().pair_count());
+  for (std::size_t h : {a.spring_payload(), a.state_payload()})
+    EXPECT_EQ(std::memcmp(a.neighbors().payload(h), b.neighbors().payload(h),
+                          a.neighbors().pair_count() * a.neighbors().payload_width(h) * sizeof(double)),
+              0);
+  EXPECT_EQ(a.stats().contacts, b.stats().contacts);
+  EXPECT_EQ(a.stats().max_overlap_ratio, b.stats().max_overlap_ratio);
+}
+
+}  // namespace
+
+class FusedStep : public ::testing::TestWithParam<BedCase> {};
+
+TEST_P(FusedStep, GivesTheSameBitsAsSeparatePassesAndAsWithEvents) {
+  DemSolver idle = make_bed(GetParam()), busy = make_bed(GetParam()), events = make_bed(GetParam());
+  QuietHooks idle_hooks(QuietHooks::Mode::Idle), busy_hooks(QuietHooks::Mode::Busy),
+      event_hooks(QuietHooks::Mode::Events);
+  idle.prepare(false);
+  busy.prepare(false);
+  events.prepare(false);
+  const double dt = 37.5 * idle.settings().dtsolid;  // the last substep of each advance is shortened
+  double t = 0.0;
+  for (int k = 0; k < 60; ++k, t += dt) {
+    ASSERT_TRUE(idle.advance(t, dt, {0.0, 0.0, -9.81}, idle_hooks)) << idle.failure();
+    ASSERT_TRUE(busy.advance(t, dt, {0.0, 0.0, -9.81}, busy_hooks)) << busy.failure();
+    ASSERT_TRUE(events.advance(t, dt, {0.0, 0.0, -9.81}, event_hooks)) << events.failure();
+  }
+  EXPECT_GE(idle.neighbors().stats().sorts, 3);  // the test covers rebuilds with re-sorting
+  EXPECT_GT(event_hooks.delivered, 0);
+  expect_same_bits(idle, busy);
+  expect_same_bits(idle, events);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Integrators, FusedStep,
+    ::testing::Values(BedCase{Integrator::Euler, true, 1}, BedCase{Integrator::AdamsBashforth, true, 1},
+                      BedCase{Integrator::VelocityVerlet, true, 1}, BedCase{Integrator::Euler, false, 1},
+                      BedCase{Integrator::Euler, true, 2}, BedCase{Integrator::VelocityVerlet, false, 2}));
+
+TEST(DemSolver, FusedStepStillReportsNanAndEscapes) {
+  double dtsolid = 0.0;
+  DemSolver dem = one_particle_on_a_floor(0.1, 0.9, Integrator::Euler, &dtsolid);
+  dem.prepare(false);
+  dem.particles().real(Real::VX)[0] = std::nan("");
+  QuietHooks idle(QuietHooks::Mode::Idle);
+  EXPECT_FALSE(dem.advance(0.0, dtsolid, {0.0, -9.81, 0.0}, idle));
+  EXPECT_NE(dem.failure().find("particle 1 has a non-finite"), std::string::npos) << dem.failure();
+
+  ParticleStore store;
+  store.add(0.05, 0.5, 0.05, 0.005, kDensity, 1);
+  store.add(0.05, 0.5, 0.02, 0.005, kDensity, 1);
+  store.real(Real::VX)[0] = 1000.0;
+  const contact::PairContact p = contact::make_lsd(1.0e4, 2.0 / 7.0, 0.5, 0.9, 0.0, 0.0);
+  DemSettings settings;
+  settings.dtsolid = 1e-4;
+  settings.skin = 0.002;
+  DemSolver open(std::move(store), Domain::box({0, 0, 0}, {0.1, 1.0, 0.1}, false), contact::ContactTable(1, {p}, {p}),
+                 settings);
+  open.prepare(false);
+  ASSERT_TRUE(open.advance(0.0, 1e-3, {0, 0, 0}, idle));
+  EXPECT_EQ(open.stats().escapes, 1);
+  ASSERT_EQ(open.particles().size(), 1u);
+  EXPECT_EQ(open.particles().integer(Int::Id)[0], 2);
 }
