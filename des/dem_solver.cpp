@@ -169,6 +169,7 @@ void DemSolver::refresh_list_cache() {
   const double* state = neighbors_.payload(state_payload_);
   touched_.resize(pairs);
   for (std::size_t s = 0; s < pairs; ++s) touched_[s] = state[2 * s] != 0.0;
+  wall_candidates();
 }
 
 // ---- particle pairs ----
@@ -191,6 +192,7 @@ namespace {
 // The test pass keeps slightly more than pair_geometry accepts (rounding of the two evaluations
 // may differ when the compiler contracts one into FMAs): pair_geometry has the last word.
 constexpr double kTestSlack = 1.0 + 1e-9;
+constexpr std::size_t kPrefetch = 6;  // contacts ahead whose spring and state are prefetched
 
 }  // namespace
 
@@ -230,6 +232,14 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update) {
       found += static_cast<std::size_t>(near | (touched[s] != 0));
     }
     for (std::size_t k = 0; k < found; ++k) {
+      // The springs and states of the kept slots are sparse in their arrays (~1 slot in 7): a
+      // hardware prefetcher does not follow, so ask a few contacts ahead.
+      if (k + kPrefetch < found) {
+        const std::size_t ahead = hits[k + kPrefetch];
+        __builtin_prefetch(state + 2 * ahead, 1);
+        __builtin_prefetch(spring + 3 * ahead, 1);
+        __builtin_prefetch(spring + 3 * ahead + 2, 1);
+      }
       const std::uint32_t slot = hits[k];
       const std::size_t i = row[slot], j = partners[slot];
       const double ri = p.r[i];
@@ -316,19 +326,60 @@ void DemSolver::pair_sweep(double dt, bool events, const PostForceUpdate* update
 
 // ---- walls ----
 //
+// Box faces, a plane per face; a particle can only touch the wall on its side of the box centre
+// of each axis, which owns the axis's spring and state columns.
+
+namespace {
+
+struct AxisWalls {
+  const Wall* lower = nullptr;  // inward > 0
+  const Wall* upper = nullptr;
+};
+
+AxisWalls axis_walls(const Domain& domain, std::size_t axis) {
+  AxisWalls w;
+  for (const Wall& wall : domain.walls)
+    if (static_cast<std::size_t>(wall.axis) == axis) (wall.inward > 0.0 ? w.lower : w.upper) = &wall;
+  return w;
+}
+
+}  // namespace
+
+// The particles that may touch a wall of each axis before the next neighbour rebuild: nearer
+// than r + skin to one (a particle moves less than skin / 2 from where it was at the build,
+// so it moves less than skin from where it is now), or with a wall contact on record. Redone
+// after each build and at each advance; most particles of a bed are on no list.
+void DemSolver::wall_candidates() {
+  const View p(particles_);
+  const std::size_t n = particles_.size();
+  const double skin = settings_.skin;
+  for (std::size_t a = 0; a < 3; ++a) {
+    std::vector<std::uint32_t>& list = wall_candidates_[a];
+    list.clear();
+    const AxisWalls w = axis_walls(domain_, a);
+    if (!w.lower && !w.upper) continue;
+    constexpr double kFar = std::numeric_limits<double>::infinity();  // a missing wall
+    const double* coord = a == 0 ? p.x : a == 1 ? p.y : p.z;
+    const double* st = particles_.column(wall_state_col_[a]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double c = coord[i];
+      const double below = w.lower ? w.lower->inward * (c - w.lower->position) : kFar;
+      const double above = w.upper ? w.upper->inward * (c - w.upper->position) : kFar;
+      // Negated tests keep NaN coordinates (the contact code decides about them).
+      if (!(below >= p.r[i] + skin) || !(above >= p.r[i] + skin) || st[i] != 0.0)
+        list.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+}
+
 // All wall contacts of the particles [begin, end): the whole range in the unfused step, one
-// block at a time in the fused one (same per-particle order either way: pairs, then walls by axis).
+// block at a time in the fused one (same per-particle order either way: pairs, then walls by
+// axis). Only the candidates are visited: the others cannot touch and have no history.
 void DemSolver::wall_forces(std::size_t begin, std::size_t end, double dt, bool events) {
   if (domain_.walls.empty()) return;
-  if (wall_hits_.size() < end - begin) wall_hits_.resize(end - begin);  // once: capacity is kept
   View p(particles_);
   for (std::size_t a = 0; a < 3; ++a) {
-    // The walls of axis a (lower first); a particle can only touch the one on its side of the
-    // box centre, which owns the axis's spring columns.
-    const Wall* lower = nullptr;
-    const Wall* upper = nullptr;
-    for (const Wall& wall : domain_.walls)
-      if (static_cast<std::size_t>(wall.axis) == a) (wall.inward > 0.0 ? lower : upper) = &wall;
+    const auto [lower, upper] = axis_walls(domain_, a);
     if (!lower && !upper) continue;
     const double middle = 0.5 * (domain_.lo[a] + domain_.hi[a]);
     double* sx = particles_.column(wall_spring_col_[a]);
@@ -336,21 +387,11 @@ void DemSolver::wall_forces(std::size_t begin, std::size_t end, double dt, bool 
     double* sz = particles_.column(wall_spring_col_[a] + 2);
     double* st = particles_.column(wall_state_col_[a]);
     const double* coord = a == 0 ? p.x : a == 1 ? p.y : p.z;
-    // Most particles touch no wall and had no contact: a branch-free pass keeps the others. Its
-    // distance is the one below (a missing wall is infinitely far); NaN coordinates are kept.
-    constexpr double kFar = -std::numeric_limits<double>::infinity();
-    const double lo_in = lower ? lower->inward : 1.0, lo_at = lower ? lower->position : kFar;
-    const double up_in = upper ? upper->inward : 1.0, up_at = upper ? upper->position : kFar;
-    std::uint32_t* hits = wall_hits_.data();
-    std::size_t found = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const double c = coord[i];
-      const double distance = c < middle ? lo_in * (c - lo_at) : up_in * (c - up_at);
-      hits[found] = static_cast<std::uint32_t>(i);
-      found += static_cast<std::size_t>(!(distance >= p.r[i]) | (st[i] != 0.0));
-    }
-    for (std::size_t k = 0; k < found; ++k) {
-      const std::size_t i = hits[k];
+    const std::vector<std::uint32_t>& list = wall_candidates_[a];
+    const auto first = std::lower_bound(list.begin(), list.end(), begin);
+    const auto last = std::lower_bound(first, list.end(), end);
+    for (auto it = first; it != last; ++it) {
+      const std::size_t i = *it;
       const Wall* wall = coord[i] < middle ? lower : upper;
       ContactGeometry g;
       Vec3 to_wall{};
@@ -412,22 +453,17 @@ bool DemSolver::inside_and_finite(std::size_t begin, std::size_t end) const {
   const double *vx = s.real(Real::VX), *vy = s.real(Real::VY), *vz = s.real(Real::VZ);
   const double x0 = domain_.lo[0], y0 = domain_.lo[1], z0 = domain_.lo[2];
   const double x1 = domain_.hi[0], y1 = domain_.hi[1], z1 = domain_.hi[2];
-  // A count in a double of the failed tests (not bools or a branch): this form vectorises.
+  // A count in a double of the failed tests, summed within the particle and then added once
+  // (no bools, no branch, one reduction): the form GCC vectorises without -ffast-math.
   // v - v is 0 for finite v, NaN for NaN and infinities; NaN fails every comparison.
   double failed = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
-    failed += x[i] >= x0 ? 0.0 : 1.0;
-    failed += x[i] <= x1 ? 0.0 : 1.0;
-    failed += y[i] >= y0 ? 0.0 : 1.0;
-    failed += y[i] <= y1 ? 0.0 : 1.0;
-    failed += z[i] >= z0 ? 0.0 : 1.0;
-    failed += z[i] <= z1 ? 0.0 : 1.0;
-    failed += x[i] - x[i] == 0.0 ? 0.0 : 1.0;
-    failed += y[i] - y[i] == 0.0 ? 0.0 : 1.0;
-    failed += z[i] - z[i] == 0.0 ? 0.0 : 1.0;
-    failed += vx[i] - vx[i] == 0.0 ? 0.0 : 1.0;
-    failed += vy[i] - vy[i] == 0.0 ? 0.0 : 1.0;
-    failed += vz[i] - vz[i] == 0.0 ? 0.0 : 1.0;
+    const double here = (x[i] >= x0 ? 0.0 : 1.0) + (x[i] <= x1 ? 0.0 : 1.0) + (y[i] >= y0 ? 0.0 : 1.0) +
+                        (y[i] <= y1 ? 0.0 : 1.0) + (z[i] >= z0 ? 0.0 : 1.0) + (z[i] <= z1 ? 0.0 : 1.0) +
+                        (x[i] - x[i] == 0.0 ? 0.0 : 1.0) + (y[i] - y[i] == 0.0 ? 0.0 : 1.0) +
+                        (z[i] - z[i] == 0.0 ? 0.0 : 1.0) + (vx[i] - vx[i] == 0.0 ? 0.0 : 1.0) +
+                        (vy[i] - vy[i] == 0.0 ? 0.0 : 1.0) + (vz[i] - vz[i] == 0.0 ? 0.0 : 1.0);
+    failed += here;
   }
   return failed == 0.0;
 }

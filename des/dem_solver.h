@@ -94,6 +94,7 @@ class DemSolver {
   template <Kernel K, bool Events, bool Fused>
   void sweep(double dt, const PostForceUpdate* update);
   void pair_sweep(double dt, bool events, const PostForceUpdate* update);
+  void wall_candidates();
   void wall_forces(std::size_t begin, std::size_t end, double dt, bool events);
   bool inside_and_finite(std::size_t begin, std::size_t end) const;
   bool check_particles(double time);
@@ -122,7 +123,7 @@ class DemSolver {
   std::vector<std::uint8_t> touched_;
   std::vector<std::uint32_t> hits_;
   std::vector<std::uint32_t> block_reach_;
-  std::vector<std::uint32_t> wall_hits_;  // wall candidates of one axis in wall_forces()
+  std::array<std::vector<std::uint32_t>, 3> wall_candidates_;  // per axis, see wall_candidates()
   bool block_ok_ = true;  // fused sweep: every particle integrated so far is inside and finite
   std::vector<std::uint8_t> escape_flags_;
   std::vector<std::string> warnings_;
