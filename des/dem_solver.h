@@ -119,8 +119,8 @@ class DemSolver {
   // not read 16 bytes of state for the ~90 % of pairs that do not touch), the touching slots of
   // the current block, and per block the end of the particles its pairs reach.
   long cached_builds_ = -1;
-  std::vector<std::uint32_t> slot_row_;
-  std::vector<std::uint8_t> touched_;
+  LargeVector<std::uint32_t> slot_row_;
+  LargeVector<std::uint8_t> touched_;
   std::vector<std::uint32_t> hits_;
   std::vector<std::uint32_t> block_reach_;
   std::array<std::vector<std::uint32_t>, 3> wall_candidates_;  // per axis, see wall_candidates()

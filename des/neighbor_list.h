@@ -18,6 +18,7 @@
 #include <span>
 #include <vector>
 
+#include "des/large_page_allocator.h"
 #include "des/particle_store.h"
 
 namespace tribofix::des {
@@ -79,14 +80,15 @@ class NeighborList {
   std::size_t n_built_ = 0;            // particle count at the last build
   long last_build_substep_ = 0;        // substep of the last build (set by update())
   bool substep_unknown_ = true;        // build() was called directly: take the next substep
-  std::vector<std::uint32_t> offsets_;
-  std::vector<std::uint32_t> partners_;
+  // The arrays the DEM sweep streams every substep: huge pages for large lists.
+  LargeVector<std::uint32_t> offsets_;
+  LargeVector<std::uint32_t> partners_;
   // Positions and ids at the last build (displacement check; payload keys by id).
-  std::vector<double> x0_, y0_, z0_;
+  LargeVector<double> x0_, y0_, z0_;
   std::vector<std::int64_t> ids_;
   // Payloads: width and data (slot-major, width doubles a slot) per handle.
   std::vector<std::size_t> payload_widths_;
-  std::vector<std::vector<double>> payloads_;
+  std::vector<LargeVector<double>> payloads_;
   // Carrying across a rebuild: the old slots with a non-zero payload, as (min id, max id) keys,
   // their values (all handles, packed), and an open-addressing table key -> carried entry.
   std::vector<std::uint64_t> carry_keys_;

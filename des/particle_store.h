@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "des/large_page_allocator.h"
+
 namespace tribofix::des {
 
 // The fixed real columns, in storage order.
@@ -37,10 +39,11 @@ enum class Int : std::size_t {
   Count
 };
 
-// One column: its values start `pad` elements into their allocation. Large vectors come from
-// mmap and start at the same offset in a page, so element i of every column would fall into the
-// same L1 set and a loop reading ~18 columns thrashes a 12-way cache (bench/dem_throughput
-// README); staggering column c by c cache lines keeps them in different sets.
+// One column: its values start `pad` elements into their allocation. Large vectors start at the
+// same offset in a page (mmap; 2 MiB-aligned huge-page buffers from LargePageAllocator), so
+// element i of every column would fall into the same L1 set and a loop reading ~18 columns
+// thrashes a 12-way cache (bench/dem_throughput README); staggering column c by c cache lines
+// keeps them in different sets.
 template <class T>
 class Column {
  public:
@@ -54,7 +57,7 @@ class Column {
 
  private:
   std::size_t pad_;
-  std::vector<T> storage_;
+  LargeVector<T> storage_;
 };
 
 class ParticleStore {
