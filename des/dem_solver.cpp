@@ -275,11 +275,15 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update) {
       p.add_torque(i, cf.torque_i);
       p.add_torque(j, cf.torque_j);
       ++contacts;
-      const double ratio = g.overlap / std::min(ri, p.r[j]);
-      if (ratio > max_ratio) {
-        max_ratio = ratio;
-        max_ids[0] = p.id[i];
-        max_ids[1] = p.id[j];
+      // The division only for a candidate maximum (the multiplied test is slightly wider).
+      const double smaller = std::min(ri, p.r[j]);
+      if (g.overlap >= max_ratio * smaller * (1.0 - 1e-12)) {
+        const double ratio = g.overlap / smaller;
+        if (ratio > max_ratio) {
+          max_ratio = ratio;
+          max_ids[0] = p.id[i];
+          max_ids[1] = p.id[j];
+        }
       }
       const bool began = st[0] == 0.0;
       st[0] = 1.0;
@@ -299,6 +303,7 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update) {
       max_ids[1] = max_ratio_ids_[1];
       update->apply(b0, b1);
       block_ok_ = inside_and_finite(b0, b1) && block_ok_;
+      if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b0, b1);
     }
   }
   max_ratio_step_ = max_ratio;
@@ -513,6 +518,11 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
   // Without events and with an idle usr1_des nothing looks at the particles between the forces
   // and the integration: integrate inside the sweep (see sweep()).
   const bool fused = !events && !hooks.acts_at(DesCallPoint::Usr1);
+  // The fused sweep also answers the next substep's displacement question while each block is
+  // in cache, when nothing moves the particles between the sweep and the next neighbour update.
+  const bool reuse_displacement =
+      fused && settings_.integrator != Integrator::VelocityVerlet && !hooks.acts_at(DesCallPoint::Usr2);
+  bool displacement_known = false;  // block_displaced_ holds the answer for the current positions
   refresh_list_cache();
   double time = t;
   for (long s = 0; s < substeps; ++s) {
@@ -521,12 +531,16 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
     // Positions move before the neighbour check in velocity Verlet, after the forces otherwise:
     // either way the list is checked at the positions the forces are computed at.
     if (settings_.integrator == Integrator::VelocityVerlet) verlet_kick_drift(particles_, h, gravity);
-    neighbors_.update(particles_, domain_.search_box(), stats_.substeps);
+    if (displacement_known)
+      neighbors_.update(particles_, domain_.search_box(), stats_.substeps, block_displaced_);
+    else
+      neighbors_.update(particles_, domain_.search_box(), stats_.substeps);
     if (neighbors_.stats().builds != cached_builds_) refresh_list_cache();
     if (fused) {
       stats_.contacts = 0;
       events_.clear();
       block_ok_ = true;
+      block_displaced_ = false;
       const PostForceUpdate update(particles_, settings_.integrator, h, gravity, first_ab2_step_);
       pair_sweep(h, false, &update);
       if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
@@ -540,6 +554,7 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
     time += h;
     ++stats_.substeps;
     if (!(fused && block_ok_) && !check_particles(time)) return false;
+    displacement_known = reuse_displacement && block_ok_;  // else particles may have been removed
     if (!hooks.call(DesCallPoint::Usr2, time, h)) return false;
   }
   stats_.max_overlap_ratio = max_ratio_step_;

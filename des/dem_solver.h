@@ -124,7 +124,8 @@ class DemSolver {
   std::vector<std::uint32_t> hits_;
   std::vector<std::uint32_t> block_reach_;
   std::array<std::vector<std::uint32_t>, 3> wall_candidates_;  // per axis, see wall_candidates()
-  bool block_ok_ = true;  // fused sweep: every particle integrated so far is inside and finite
+  bool block_ok_ = true;           // fused sweep: every particle integrated so far is inside and finite
+  bool block_displaced_ = false;   // fused sweep: one of them moved beyond skin/2 since the last build
   std::vector<std::uint8_t> escape_flags_;
   std::vector<std::string> warnings_;
   std::string failure_;

@@ -336,7 +336,7 @@ void NeighborList::build(ParticleStore& store, const SearchBox& box) {
   stats_.pairs = partners_.size();
 }
 
-bool NeighborList::displaced_beyond_half_skin(const ParticleStore& store) const {
+bool NeighborList::displaced_beyond_half_skin(const ParticleStore& store, std::size_t begin, std::size_t end) const {
   const double limit = 0.25 * settings_.skin * settings_.skin;
   const double* x = store.real(Real::X);
   const double* y = store.real(Real::Y);
@@ -344,20 +344,30 @@ bool NeighborList::displaced_beyond_half_skin(const ParticleStore& store) const 
   const double* x0 = x0_.data();
   const double* y0 = y0_.data();
   const double* z0 = z0_.data();
-  for (std::size_t begin = 0; begin < n_built_; begin += kChunk) {
-    const std::size_t end = std::min(n_built_, begin + kChunk);
-    // A count in a double, not a branch or an integer: this form vectorises even on plain SSE2.
-    double beyond = 0.0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
-      beyond += dx * dx + dy * dy + dz * dz > limit ? 1.0 : 0.0;
-    }
-    if (beyond != 0.0) return true;
+  // A count in a double, not a branch or an integer: this form vectorises even on plain SSE2.
+  double beyond = 0.0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+    beyond += dx * dx + dy * dy + dz * dz > limit ? 1.0 : 0.0;
   }
+  return beyond != 0.0;
+}
+
+bool NeighborList::displaced_beyond_half_skin(const ParticleStore& store) const {
+  for (std::size_t begin = 0; begin < n_built_; begin += kChunk)
+    if (displaced_beyond_half_skin(store, begin, std::min(n_built_, begin + kChunk))) return true;
   return false;
 }
 
 bool NeighborList::update(ParticleStore& store, const SearchBox& box, long substep) {
+  return update_with(store, box, substep, nullptr);
+}
+
+bool NeighborList::update(ParticleStore& store, const SearchBox& box, long substep, bool displaced) {
+  return update_with(store, box, substep, &displaced);
+}
+
+bool NeighborList::update_with(ParticleStore& store, const SearchBox& box, long substep, const bool* displaced) {
   bool rebuild = !built_ || store.size() != n_built_;
   if (!rebuild && substep_unknown_) {
     last_build_substep_ = substep - 1;  // build() was called directly, just before this substep
@@ -365,7 +375,7 @@ bool NeighborList::update(ParticleStore& store, const SearchBox& box, long subst
   }
   if (!rebuild && settings_.rebuild_interval > 0 && substep - last_build_substep_ >= settings_.rebuild_interval)
     rebuild = true;
-  if (!rebuild) rebuild = displaced_beyond_half_skin(store);
+  if (!rebuild) rebuild = displaced ? *displaced : displaced_beyond_half_skin(store);
   if (rebuild) {
     build(store, box);
     last_build_substep_ = substep;

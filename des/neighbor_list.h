@@ -55,6 +55,11 @@ class NeighborList {
   void request_sort() { builds_since_sort_ = 0; }
   // Rebuilds when needed (displacement > skin/2, or the interval); true when it rebuilt.
   bool update(ParticleStore& store, const SearchBox& box, long substep);
+  // For a caller that moves the particles block by block (the DEM's fused sweep) and so can
+  // test each block while it is in cache: whether any particle of [begin, end) moved more than
+  // skin/2 since the last build, and the update() that takes the answer for all particles.
+  bool displaced_beyond_half_skin(const ParticleStore& store, std::size_t begin, std::size_t end) const;
+  bool update(ParticleStore& store, const SearchBox& box, long substep, bool displaced);
 
   // Pairs of particle i: partners()[offsets()[i] .. offsets()[i+1]), slot = position in partners().
   std::span<const std::uint32_t> offsets() const { return offsets_; }
@@ -67,6 +72,7 @@ class NeighborList {
 
  private:
   bool displaced_beyond_half_skin(const ParticleStore& store) const;
+  bool update_with(ParticleStore& store, const SearchBox& box, long substep, const bool* displaced);
   void setup_grid(const ParticleStore& store, const SearchBox& box);
   void bin_particles(const ParticleStore& store);
   void collect_carried_payloads();

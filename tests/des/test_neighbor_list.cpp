@@ -248,6 +248,23 @@ TEST(NeighborList, RebuildExactlyWhenAParticleMovesMoreThanHalfTheSkin) {
   EXPECT_TRUE(list.update(store, cube(length), 7));
 }
 
+TEST(NeighborList, DisplacementOfARangeAndAnUpdateThatTakesTheAnswer) {
+  const double length = 4e-3, r = 1e-4, skin = 4e-5;
+  ParticleStore store = random_packing(300, length, r / 3.0, skin, 5);
+  NeighborList list({skin, 0, 0});
+  list.build(store, cube(length));
+  store.real(Real::Y)[120] += 0.501 * skin;
+  EXPECT_FALSE(list.displaced_beyond_half_skin(store, 0, 120));
+  EXPECT_TRUE(list.displaced_beyond_half_skin(store, 100, 121));
+  EXPECT_FALSE(list.displaced_beyond_half_skin(store, 121, store.size()));
+  // The caller's answer replaces the check (here deliberately the wrong one, to see it is used).
+  EXPECT_FALSE(list.update(store, cube(length), 1, false));
+  EXPECT_EQ(list.stats().builds, 1);
+  EXPECT_TRUE(list.update(store, cube(length), 2, true));
+  EXPECT_EQ(list.stats().builds, 2);
+  EXPECT_FALSE(list.update(store, cube(length), 3));
+}
+
 TEST(NeighborList, RebuildInterval) {
   ParticleStore store = random_packing(100, 2e-3, 5e-5, 1e-5, 9);
   NeighborList list({1e-5, 5, 0});
