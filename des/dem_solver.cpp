@@ -197,7 +197,7 @@ constexpr std::size_t kPrefetch = 6;  // contacts ahead whose spring and state a
 }  // namespace
 
 template <DemSolver::Kernel K, bool Events, bool Fused>
-void DemSolver::sweep(double dt, const PostForceUpdate* update) {
+void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after) {
   View p(particles_);
   const contact::PairContact* single_phase = table_.phases() == 1 ? &table_.pair(1, 1) : nullptr;
   const std::uint32_t* offsets = neighbors_.offsets().data();
@@ -208,7 +208,9 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update) {
   std::uint8_t* touched = touched_.data();
   std::uint32_t* hits = hits_.data();
   const std::size_t n = particles_.size();
-  std::size_t zeroed = 0;  // Fused: the accumulators of [0, zeroed) are cleared for this substep
+  // Fused: the accumulators of [0, zeroed) are cleared for this substep (all of them when the
+  // previous substep cleared them after use).
+  std::size_t zeroed = forces_zero_ ? n : 0;
   std::size_t contacts = 0;
   double max_ratio = max_ratio_step_;  // in locals: the force stores could alias the members
   std::int64_t max_ids[2] = {max_ratio_ids_[0], max_ratio_ids_[1]};
@@ -301,7 +303,10 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update) {
       max_ratio = max_ratio_step_;
       max_ids[0] = max_ratio_ids_[0];
       max_ids[1] = max_ratio_ids_[1];
-      update->apply(b0, b1);
+      if (clear_after)
+        update->apply_and_clear(b0, b1);
+      else
+        update->apply(b0, b1);
       block_ok_ = inside_and_finite(b0, b1) && block_ok_;
       if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b0, b1);
     }
@@ -312,20 +317,20 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update) {
   stats_.contacts += contacts;
 }
 
-void DemSolver::pair_sweep(double dt, bool events, const PostForceUpdate* update) {
+void DemSolver::pair_sweep(double dt, bool events, const PostForceUpdate* update, bool clear_after) {
   switch (kernel_) {
     case Kernel::Hertz:
-      if (update) return sweep<Kernel::Hertz, false, true>(dt, update);
-      if (events) return sweep<Kernel::Hertz, true, false>(dt, update);
-      return sweep<Kernel::Hertz, false, false>(dt, update);
+      if (update) return sweep<Kernel::Hertz, false, true>(dt, update, clear_after);
+      if (events) return sweep<Kernel::Hertz, true, false>(dt, update, clear_after);
+      return sweep<Kernel::Hertz, false, false>(dt, update, clear_after);
     case Kernel::Lsd:
-      if (update) return sweep<Kernel::Lsd, false, true>(dt, update);
-      if (events) return sweep<Kernel::Lsd, true, false>(dt, update);
-      return sweep<Kernel::Lsd, false, false>(dt, update);
+      if (update) return sweep<Kernel::Lsd, false, true>(dt, update, clear_after);
+      if (events) return sweep<Kernel::Lsd, true, false>(dt, update, clear_after);
+      return sweep<Kernel::Lsd, false, false>(dt, update, clear_after);
     case Kernel::PerPair:
-      if (update) return sweep<Kernel::PerPair, false, true>(dt, update);
-      if (events) return sweep<Kernel::PerPair, true, false>(dt, update);
-      return sweep<Kernel::PerPair, false, false>(dt, update);
+      if (update) return sweep<Kernel::PerPair, false, true>(dt, update, clear_after);
+      if (events) return sweep<Kernel::PerPair, true, false>(dt, update, clear_after);
+      return sweep<Kernel::PerPair, false, false>(dt, update, clear_after);
   }
 }
 
@@ -446,7 +451,8 @@ void DemSolver::compute_forces(double dt, bool deliver_events) {
   for (Real c : {Real::FX, Real::FY, Real::FZ, Real::TX, Real::TY, Real::TZ}) std::fill_n(particles_.real(c), n, 0.0);
   stats_.contacts = 0;
   events_.clear();
-  pair_sweep(dt, deliver_events, nullptr);
+  pair_sweep(dt, deliver_events, nullptr, false);
+  forces_zero_ = false;
   wall_forces(0, n, dt, deliver_events);
 }
 
@@ -523,6 +529,7 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
   const bool reuse_displacement =
       fused && settings_.integrator != Integrator::VelocityVerlet && !hooks.acts_at(DesCallPoint::Usr2);
   bool displacement_known = false;  // block_displaced_ holds the answer for the current positions
+  forces_zero_ = false;             // the caller may have written forces since the last advance
   refresh_list_cache();
   double time = t;
   for (long s = 0; s < substeps; ++s) {
@@ -542,7 +549,11 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
       block_ok_ = true;
       block_displaced_ = false;
       const PostForceUpdate update(particles_, settings_.integrator, h, gravity, first_ab2_step_);
-      pair_sweep(h, false, &update);
+      // Forces are kept after the last substep (outputs, restarts) and whenever usr2_des acts or
+      // the next substep needs them (velocity Verlet); else zeroed while in cache.
+      const bool clear = reuse_displacement && s + 1 < substeps;
+      pair_sweep(h, false, &update, clear);
+      forces_zero_ = clear;
       if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
     } else {
       compute_forces(h, events);

@@ -92,8 +92,8 @@ class DemSolver {
   // and the escape/NaN pre-check of each block (see dem_solver.cpp).
   enum class Kernel { Hertz, Lsd, PerPair };  // the contact model, fixed at compile time when uniform
   template <Kernel K, bool Events, bool Fused>
-  void sweep(double dt, const PostForceUpdate* update);
-  void pair_sweep(double dt, bool events, const PostForceUpdate* update);
+  void sweep(double dt, const PostForceUpdate* update, bool clear_after);
+  void pair_sweep(double dt, bool events, const PostForceUpdate* update, bool clear_after);
   void wall_candidates();
   void wall_forces(std::size_t begin, std::size_t end, double dt, bool events);
   bool inside_and_finite(std::size_t begin, std::size_t end) const;
@@ -125,6 +125,7 @@ class DemSolver {
   std::vector<std::uint32_t> block_reach_;
   std::array<std::vector<std::uint32_t>, 3> wall_candidates_;  // per axis, see wall_candidates()
   bool block_ok_ = true;           // fused sweep: every particle integrated so far is inside and finite
+  bool forces_zero_ = false;       // every force and torque accumulator is zero (see advance())
   bool block_displaced_ = false;   // fused sweep: one of them moved beyond skin/2 since the last build
   std::vector<std::uint8_t> escape_flags_;
   std::vector<std::string> warnings_;

@@ -1,11 +1,14 @@
 #include "des/integrator.h"
 
+#include <algorithm>
+#include <initializer_list>
+
 namespace tribofix::des {
 namespace {
 
 struct Columns {
-  double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
-  const double *fx, *fy, *fz, *tx, *ty, *tz, *inv_m, *inv_i;
+  double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *fx, *fy, *fz, *tx, *ty, *tz;
+  const double *inv_m, *inv_i;
   explicit Columns(ParticleStore& s)
       : x(s.real(Real::X)), y(s.real(Real::Y)), z(s.real(Real::Z)), vx(s.real(Real::VX)), vy(s.real(Real::VY)),
         vz(s.real(Real::VZ)), wx(s.real(Real::WX)), wy(s.real(Real::WY)), wz(s.real(Real::WZ)),
@@ -45,13 +48,14 @@ void drift(std::size_t n, double* __restrict x, double* __restrict y, double* __
   }
 }
 
-// Semi-implicit Euler: the kick, then the drift with the new velocity (one pass).
+// Semi-implicit Euler: the kick, then the drift with the new velocity (one pass); with Clear,
+// the accumulators are zeroed once read.
+template <bool Clear>
 void euler(std::size_t n, double* __restrict x, double* __restrict y, double* __restrict z, double* __restrict vx,
            double* __restrict vy, double* __restrict vz, double* __restrict wx, double* __restrict wy,
-           double* __restrict wz, const double* __restrict fx, const double* __restrict fy,
-           const double* __restrict fz, const double* __restrict tx, const double* __restrict ty,
-           const double* __restrict tz, const double* __restrict im, const double* __restrict ii, double h, double gx,
-           double gy, double gz) {
+           double* __restrict wz, double* __restrict fx, double* __restrict fy, double* __restrict fz,
+           double* __restrict tx, double* __restrict ty, double* __restrict tz, const double* __restrict im,
+           const double* __restrict ii, double h, double gx, double gy, double gz) {
   for (std::size_t i = 0; i < n; ++i) {
     const double ux = vx[i] + h * (fx[i] * im[i] + gx);
     const double uy = vy[i] + h * (fy[i] * im[i] + gy);
@@ -65,6 +69,14 @@ void euler(std::size_t n, double* __restrict x, double* __restrict y, double* __
     wx[i] += h * tx[i] * ii[i];
     wy[i] += h * ty[i] * ii[i];
     wz[i] += h * tz[i] * ii[i];
+    if constexpr (Clear) {
+      fx[i] = 0.0;
+      fy[i] = 0.0;
+      fz[i] = 0.0;
+      tx[i] = 0.0;
+      ty[i] = 0.0;
+      tz[i] = 0.0;
+    }
   }
 }
 
@@ -116,7 +128,7 @@ void PostForceUpdate::apply(std::size_t begin, std::size_t end) const {
   const double gx = gravity_[0], gy = gravity_[1], gz = gravity_[2];
   switch (integrator_) {
     case Integrator::Euler:
-      euler(n, x_ + b, y_ + b, z_ + b, vx_ + b, vy_ + b, vz_ + b, wx_ + b, wy_ + b, wz_ + b, fx_ + b, fy_ + b, fz_ + b,
+      euler<false>(n, x_ + b, y_ + b, z_ + b, vx_ + b, vy_ + b, vz_ + b, wx_ + b, wy_ + b, wz_ + b, fx_ + b, fy_ + b, fz_ + b,
             tx_ + b, ty_ + b, tz_ + b, inv_m_ + b, inv_i_ + b, dt_, gx, gy, gz);
       return;
     case Integrator::VelocityVerlet:
@@ -143,6 +155,19 @@ void PostForceUpdate::apply(std::size_t begin, std::size_t end) const {
     }
     for (std::size_t k = 0; k < 6; ++k) prev[k][i] = a[k];
   }
+}
+
+void PostForceUpdate::apply_and_clear(std::size_t begin, std::size_t end) const {
+  if (end <= begin) return;
+  if (integrator_ == Integrator::Euler) {  // in the same pass
+    const std::size_t b = begin;
+    euler<true>(end - begin, x_ + b, y_ + b, z_ + b, vx_ + b, vy_ + b, vz_ + b, wx_ + b, wy_ + b, wz_ + b, fx_ + b,
+                fy_ + b, fz_ + b, tx_ + b, ty_ + b, tz_ + b, inv_m_ + b, inv_i_ + b, dt_, gravity_[0], gravity_[1],
+                gravity_[2]);
+    return;
+  }
+  apply(begin, end);
+  for (double* f : {fx_, fy_, fz_, tx_, ty_, tz_}) std::fill(f + begin, f + end, 0.0);
 }
 
 }  // namespace tribofix::des

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 
 #include "des/particle_store.h"
 
@@ -42,6 +43,9 @@ class PostForceUpdate {
   PostForceUpdate(ParticleStore& store, Integrator integrator, double dt, const std::array<double, 3>& gravity,
                   bool first_ab2_step);
   void apply(std::size_t begin, std::size_t end) const;
+  // The same, and then zeroes the range's force and torque accumulators (for a caller that
+  // will not need this substep's forces again: the next force evaluation can then skip that).
+  void apply_and_clear(std::size_t begin, std::size_t end) const;
 
  private:
   Integrator integrator_;
@@ -49,7 +53,8 @@ class PostForceUpdate {
   std::array<double, 3> gravity_;
   bool first_ab2_step_;
   double *x_, *y_, *z_, *vx_, *vy_, *vz_, *wx_, *wy_, *wz_;
-  const double *fx_, *fy_, *fz_, *tx_, *ty_, *tz_, *inv_m_, *inv_i_;
+  double *fx_, *fy_, *fz_, *tx_, *ty_, *tz_;
+  const double *inv_m_, *inv_i_;
   std::array<double*, 6> previous_{};  // AB2's previous accelerations
 };
 
