@@ -43,7 +43,10 @@ struct DemSettings {
   double collision_time = 0.0;        // s, for messages
   double skin = 0.0;                  // m, neighbour skin
   long neighbor_interval = 0;         // NEIGHBOR_SEARCH_N as a maximum interval; 0 = displacement only
-  long sort_interval = 20;            // re-sort the particles by cell every n neighbour rebuilds; 0 = never
+  // Re-sort the particles by cell every n neighbour rebuilds (0 = never). Every rebuild: the
+  // permutation is a small part of a rebuild, and the sorted build and the sweeps after it are
+  // faster (loose 140k bed through DemSolver: +7 % against every 20th).
+  long sort_interval = 1;
   double overlap_warn = 0.10;         // fraction of the smaller radius: warning
   double overlap_abort = 0.50;        // fraction of the smaller radius: the run stops
 };

@@ -53,7 +53,8 @@ struct Options {
   long warmup = 200;
   int repeats = 5;        // for N <= 200k
   int repeats_large = 2;  // for larger N
-  long sort_interval = 20;
+  long sort_interval = 20;        // the bench loop's; DemSolver keeps its own default unless given
+  bool sort_interval_given = false;
   tb::LoopShape loop = tb::LoopShape::Blocked;
   std::string output_dir = TRIBOFIX_BENCH_RESULTS_DIR;
   std::string tag = "dem_throughput";
@@ -131,7 +132,8 @@ void usage() {
       "  BED is dense, dense-shuffled (random storage order, never re-sorted), loose or contact;\n"
       "  BED+solver times des::DemSolver::advance on that bed instead of the bench's own loop.\n"
       "  N the approximate particle count. Default: dense:1e4,dense:1.4e5,dense:1e6,loose:1.4e5,\n"
-      "  contact:1.4e5,dense-shuffled:1.4e5,dense+solver:1.4e5; 200 warm-up + 1000 timed steps;\n"
+      "  contact:1.4e5,dense-shuffled:1.4e5,dense+solver:1e4,dense+solver:1.4e5,dense+solver:1e6;\n"
+      "  200 warm-up + 1000 timed steps;\n"
       "  5 repeats (2 above 200k).\n"
       "  Writes DIR/NAME.json and DIR/NAME.md (DIR defaults to bench/results of the source tree).\n"
       "  Each repeat runs in a fresh child process, so that no case inherits the heap of another\n"
@@ -141,7 +143,9 @@ void usage() {
 
 Options parse(int argc, char** argv) {
   Options o;
-  std::string cases = "dense:1e4,dense:1.4e5,dense:1e6,loose:1.4e5,contact:1.4e5,dense-shuffled:1.4e5,dense+solver:1.4e5";
+  std::string cases =
+      "dense:1e4,dense:1.4e5,dense:1e6,loose:1.4e5,contact:1.4e5,dense-shuffled:1.4e5,dense+solver:1e4,"
+      "dense+solver:1.4e5,dense+solver:1e6";
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     auto value = [&]() -> std::string {
@@ -153,7 +157,10 @@ Options parse(int argc, char** argv) {
     else if (a == "--warmup") o.warmup = std::stol(value());
     else if (a == "--repeats") o.repeats = std::stoi(value());
     else if (a == "--repeats-large") o.repeats_large = std::stoi(value());
-    else if (a == "--sort-interval") o.sort_interval = std::stol(value());
+    else if (a == "--sort-interval") {
+      o.sort_interval = std::stol(value());
+      o.sort_interval_given = true;
+    }
     else if (a == "--loop") {
       const std::string v = value();
       if (v == "blocked") o.loop = tb::LoopShape::Blocked;
@@ -259,6 +266,7 @@ Run run_solver(const tb::PackingSpec& spec, const Options& o) {
   settings.dtsolid = dt;
   settings.collision_time = 2e-5;
   settings.skin = skin;
+  if (o.sort_interval_given) settings.sort_interval = o.sort_interval;
   des::contact::ContactTable table(1, {contact}, {contact});
   const des::SearchBox box = spec.box();
   des::DemSolver solver(tb::make_packing(spec), des::Domain::box(box.lo, box.hi, true), std::move(table), settings);
@@ -479,23 +487,25 @@ void write_outputs(const Options& o, const std::vector<CaseResult>& results, con
        << "\n";
   }
   js << "  ]";
-  // Growth of the per-particle cost with N (dense beds).
-  const CaseResult* smallest = nullptr;
-  const CaseResult* largest = nullptr;
-  for (const CaseResult& c : results) {
-    if (c.request.bed != tb::Bed::Dense || c.request.shuffled) continue;
-    if (!smallest || c.spec.particles() < smallest->spec.particles()) smallest = &c;
-    if (!largest || c.spec.particles() > largest->spec.particles()) largest = &c;
-  }
+  // Growth of the per-particle cost with N (dense beds), for the bench loop and for DemSolver.
   std::string growth_md;
-  if (smallest && largest && smallest != largest) {
+  for (const bool solver : {false, true}) {
+    const CaseResult* smallest = nullptr;
+    const CaseResult* largest = nullptr;
+    for (const CaseResult& c : results) {
+      if (c.request.bed != tb::Bed::Dense || c.request.shuffled || c.request.solver != solver) continue;
+      if (!smallest || c.spec.particles() < smallest->spec.particles()) smallest = &c;
+      if (!largest || c.spec.particles() > largest->spec.particles()) largest = &c;
+    }
+    if (!smallest || !largest || smallest == largest) continue;
     const double a = summarise(*smallest, o.steps).ns, b = summarise(*largest, o.steps).ns;
-    js << ",\n  \"growth\": {\"from\": \"" << smallest->name << "\", \"to\": \"" << largest->name
-       << "\", \"ns_per_particle_step\": [" << a << ", " << b << "], \"ratio\": " << b / a << "}";
+    js << ",\n  \"" << (solver ? "growth_demsolver" : "growth") << "\": {\"from\": \"" << smallest->name
+       << "\", \"to\": \"" << largest->name << "\", \"ns_per_particle_step\": [" << a << ", " << b
+       << "], \"ratio\": " << b / a << "}";
     char line[256];
     std::snprintf(line, sizeof line, "Per-particle cost from %s to %s: %.1f -> %.1f ns per particle-step (x%.2f).\n",
                   smallest->name.c_str(), largest->name.c_str(), a, b, b / a);
-    growth_md = line;
+    growth_md += line;
   }
   js << "\n}\n";
 
