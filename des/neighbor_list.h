@@ -18,6 +18,7 @@
 #include <span>
 #include <vector>
 
+#include "des/large_page_allocator.h"
 #include "des/particle_store.h"
 
 namespace tribofix::des {
@@ -56,6 +57,11 @@ class NeighborList {
   void request_sort() { builds_since_sort_ = 0; }
   // Rebuilds when needed (displacement > skin/2, or the interval); true when it rebuilt.
   bool update(ParticleStore& store, const SearchBox& box, long substep);
+  // For a caller that moves the particles block by block (the DEM's fused sweep) and so can
+  // test each block while it is in cache: whether any particle of [begin, end) moved more than
+  // skin/2 since the last build, and the update() that takes the answer for all particles.
+  bool displaced_beyond_half_skin(const ParticleStore& store, std::size_t begin, std::size_t end) const;
+  bool update(ParticleStore& store, const SearchBox& box, long substep, bool displaced);
 
   // Pairs of particle i: partners()[offsets()[i] .. offsets()[i+1]), slot = position in partners().
   std::span<const std::uint32_t> offsets() const { return offsets_; }
@@ -68,6 +74,7 @@ class NeighborList {
 
  private:
   bool displaced_beyond_half_skin(const ParticleStore& store) const;
+  bool update_with(ParticleStore& store, const SearchBox& box, long substep, const bool* displaced);
   void setup_grid(const ParticleStore& store, const SearchBox& box);
   void bin_particles(const ParticleStore& store);
   void collect_carried_payloads();
@@ -81,14 +88,15 @@ class NeighborList {
   std::size_t n_built_ = 0;            // particle count at the last build
   long last_build_substep_ = 0;        // substep of the last build (set by update())
   bool substep_unknown_ = true;        // build() was called directly: take the next substep
-  std::vector<std::uint32_t> offsets_;
-  std::vector<std::uint32_t> partners_;
+  // The arrays the DEM sweep streams every substep: huge pages for large lists.
+  LargeVector<std::uint32_t> offsets_;
+  LargeVector<std::uint32_t> partners_;
   // Positions and ids at the last build (displacement check; payload keys by id).
-  std::vector<double> x0_, y0_, z0_;
+  LargeVector<double> x0_, y0_, z0_;
   std::vector<std::int64_t> ids_;
   // Payloads: width and data (slot-major, width doubles a slot) per handle.
   std::vector<std::size_t> payload_widths_;
-  std::vector<std::vector<double>> payloads_;
+  std::vector<LargeVector<double>> payloads_;
   // Carrying across a rebuild: the old slots with a non-zero payload, as (min id, max id) keys,
   // their values (all handles, packed), and an open-addressing table key -> carried entry.
   std::vector<std::uint64_t> carry_keys_;
