@@ -1,6 +1,7 @@
-// tutorials/sippola_column: the flagship case's files pass --check, and a tiny version (2000
+// tutorials/sippola_column: the flagship case's files pass --check, and a tiny version (10^4
 // particles, 2 ms) runs through the batch command over the three models with the tutorial's plot
-// script: every scenario folder, the summary and every figure exist and hold finite data.
+// script: every scenario folder, the summary and every figure exist and hold finite data, and the
+// charging run keeps particle + wall charge at zero to round-off (issue 5).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../cli/cli_support.h"
 
@@ -29,7 +31,7 @@ TEST(SippolaTutorial, TinyBatchOfTheThreeModelsWithItsFigures) {
   TempDir dir("sippola_tiny");
   fs::copy_file(kTutorial / "mfix.dat", dir.path() / "mfix.dat");
   const Result r = run_tribofix(dir.path(), {"batch", "-f", "mfix.dat", "--vary", "DES_ES_MODEL=COULOMB,DIPOLE,DIPOLE_LR",
-                                             "--jobs", "2", "--no-plots", "IC_DES_NP(2,1)=2000", "TSTOP=0.002",
+                                             "--jobs", "2", "--no-plots", "IC_DES_NP(2,1)=10000", "TSTOP=0.002",
                                              "RES_DT=0.002", "PART_SNAPSHOT_DT=0.001", "DES_TC_ACCELERATION=50.0"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   for (const char* model : {"COULOMB", "DIPOLE", "DIPOLE_LR"}) {
@@ -71,6 +73,25 @@ TEST(SippolaTutorial, TinyBatchOfTheThreeModelsWithItsFigures) {
     }
   }
   EXPECT_EQ(rows, 3);
+  // Charge conservation: what the particles lost, the walls gained (the monitor's last row).
+  for (const char* model : {"COULOMB", "DIPOLE", "DIPOLE_LR"}) {
+    std::istringstream monitor(read_file(dir.path() / "batch" / (std::string("DES_ES_MODEL=") + model) / "SIPPOLA_monitor.csv"));
+    std::string header, row, last;
+    std::getline(monitor, header);
+    while (std::getline(monitor, row))
+      if (!row.empty()) last = row;
+    std::vector<std::string> names, values;
+    std::string cell;
+    for (std::istringstream h(header); std::getline(h, cell, ',');) names.push_back(cell);
+    for (std::istringstream v(last); std::getline(v, cell, ',');) values.push_back(cell);
+    double particles = std::nan(""), walls = std::nan("");
+    for (std::size_t k = 0; k < names.size() && k < values.size(); ++k) {
+      if (names[k] == "charge_particles_total") particles = std::stod(values[k]);
+      if (names[k] == "charge_wall_total") walls = std::stod(values[k]);
+    }
+    EXPECT_LT(particles, 0.0) << model;
+    EXPECT_NEAR(particles + walls, 0.0, 1e-12 * std::fabs(particles)) << model;
+  }
 }
 
 }  // namespace
