@@ -20,69 +20,28 @@ gtest_discover_tests(test_cli PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(usr)
 
-# DEM tests: tests/des/*.cpp (fast, label "des") and tests/des/long/*.cpp (validations that take
-# minutes, label "long": scripts/test.sh --long).
-file(GLOB TRIBOFIX_DES_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/des/*.cpp")
-if(TRIBOFIX_DES_TESTS)
-  add_executable(test_des ${TRIBOFIX_DES_TESTS})
-  target_link_libraries(test_des PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
-  target_include_directories(test_des PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(test_des PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
-                                              TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_des tribofix)
-  gtest_discover_tests(test_des PROPERTIES LABELS des DISCOVERY_TIMEOUT 60)
-endif()
-file(GLOB TRIBOFIX_DES_LONG_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/des/long/*.cpp")
-if(TRIBOFIX_DES_LONG_TESTS)
-  add_executable(test_des_long ${TRIBOFIX_DES_LONG_TESTS})
-  target_link_libraries(test_des_long PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
-  target_include_directories(test_des_long PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  gtest_discover_tests(test_des_long PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
-endif()
+# One GoogleTest executable per folder of tests: every .cpp in DIR becomes NAME, labelled LABEL,
+# with the tests folder on the include path and the executable's and sources' paths defined (for
+# tests that run the real tribofix).
+function(tribofix_test_folder name dir label)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                             TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} tribofix)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
 
-# Electrostatics tests: tests/electrostatics/*.cpp (label "electrostatics").
-file(GLOB TRIBOFIX_ES_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/electrostatics/*.cpp")
-if(TRIBOFIX_ES_TESTS)
-  add_executable(test_electrostatics ${TRIBOFIX_ES_TESTS})
-  target_link_libraries(test_electrostatics PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
-  target_include_directories(test_electrostatics PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(test_electrostatics PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
-                                                         TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_electrostatics tribofix)
-  gtest_discover_tests(test_electrostatics PROPERTIES LABELS electrostatics DISCOVERY_TIMEOUT 60)
-endif()
-
-# Gas solver tests: tests/gas/*.cpp (label "gas"; issue 4).
-file(GLOB TRIBOFIX_GAS_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/gas/*.cpp")
-if(TRIBOFIX_GAS_TESTS)
-  add_executable(test_gas ${TRIBOFIX_GAS_TESTS})
-  target_link_libraries(test_gas PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
-  target_include_directories(test_gas PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(test_gas PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
-                                              TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_gas tribofix)
-  gtest_discover_tests(test_gas PROPERTIES LABELS gas DISCOVERY_TIMEOUT 60)
-endif()
-
-# CFD-DEM runs through the executable (gas + DEM + coupling): tests/cfd_dem/*.cpp (label "cfd_dem";
-# the long ones in tests/cfd_dem/long, label "long").
-file(GLOB TRIBOFIX_CFD_DEM_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cfd_dem/*.cpp")
-if(TRIBOFIX_CFD_DEM_TESTS)
-  add_executable(test_cfd_dem ${TRIBOFIX_CFD_DEM_TESTS})
-  target_link_libraries(test_cfd_dem PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
-  target_include_directories(test_cfd_dem PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(test_cfd_dem PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
-                                                  TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_cfd_dem tribofix)
-  gtest_discover_tests(test_cfd_dem PROPERTIES LABELS cfd_dem DISCOVERY_TIMEOUT 60)
-endif()
-file(GLOB TRIBOFIX_CFD_DEM_LONG_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cfd_dem/long/*.cpp")
-if(TRIBOFIX_CFD_DEM_LONG_TESTS)
-  add_executable(test_cfd_dem_long ${TRIBOFIX_CFD_DEM_LONG_TESTS})
-  target_link_libraries(test_cfd_dem_long PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
-  target_include_directories(test_cfd_dem_long PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(test_cfd_dem_long PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
-                                                       TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_cfd_dem_long tribofix)
-  gtest_discover_tests(test_cfd_dem_long PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
-endif()
+# DEM (issue 3), electrostatics (5), gas (4), CFD-DEM runs through the executable; the long
+# validations (minutes) of each get the label "long" (scripts/test.sh --long).
+tribofix_test_folder(test_des des des)
+tribofix_test_folder(test_des_long des/long long)
+tribofix_test_folder(test_electrostatics electrostatics electrostatics)
+tribofix_test_folder(test_gas gas gas)
+tribofix_test_folder(test_cfd_dem cfd_dem cfd_dem)
+tribofix_test_folder(test_cfd_dem_long cfd_dem/long long)
