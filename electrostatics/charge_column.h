@@ -1,6 +1,7 @@
 // The particle charge column shared by the electrostatics modules, and its initial value.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "electrostatics/keyword_access.h"
@@ -24,12 +25,6 @@ inline void initialize_charges(tfx_context* ctx) {
     q[i] = m >= 1 && m <= 10 ? by_phase[static_cast<std::size_t>(m)] : 0.0;
   }
 }
-
-}  // namespace tribofix::electrostatics
-
-#include <cmath>
-
-namespace tribofix::electrostatics {
 
 // Monitor columns of the charge (declared by each module that uses charge when it is created).
 inline void declare_charge_monitors(tfx_context* ctx) {
