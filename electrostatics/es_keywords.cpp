@@ -67,8 +67,8 @@ const tfx_keyword_spec kForceTable[] = {
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DES_ES_LR_EXCLUDE_SR", .type = TFX_KW_LOGICAL, .shape = "", .unit = "", .default_value = ".FALSE.",
      .range = "", .allowed = "", .category = kEs,
-     .doc = "DIPOLE_LR: remove from the far field the pairs the short-range force already counts (as published: "
-            "not removed)",
+     .doc = "DIPOLE_LR with DES_ES_LR_INTERPOLATE = .F.: remove from the far field the pairs the short-range force "
+            "already counts (as published: not removed)",
      .status = TFX_KW_TRIBOFIX, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DES_ES_LR_INTERPOLATE", .type = TFX_KW_LOGICAL, .shape = "", .unit = "", .default_value = ".TRUE.",
      .range = "", .allowed = "", .category = kEs,

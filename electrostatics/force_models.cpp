@@ -161,7 +161,7 @@ class ElectrostaticForces final : public usr::Module {
     // applies the new field. Each is redone after its interval or as soon as a particle moved
     // its displacement limit, whichever comes first.
     bool refreshed = false;
-    if (far && (!lr_done_ || since_refresh_ >= s_.lr_interval || moved_beyond(tfx_particle_column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_))) {
+    if (far && (!lr_done_ || since_refresh_ >= s_.lr_interval || moved_beyond(column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_))) {
       if (s_.model == Model::DipolePoisson) refresh_poisson(ctx, v);
       else refresh_cell_field(ctx, v);
       remember_positions(ctx, kRefreshedAtColumns, v);
@@ -170,7 +170,7 @@ class ElectrostaticForces final : public usr::Module {
       refreshed = true;
     }
     if (!sr_done_ || refreshed || since_evaluation_ >= s_.interval ||
-        moved_beyond(tfx_particle_column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_)) {
+        moved_beyond(column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_)) {
       evaluate(ctx, v);
       remember_positions(ctx, kEvaluatedAtColumns, v);
       sr_done_ = true;
@@ -218,7 +218,7 @@ class ElectrostaticForces final : public usr::Module {
   struct ColumnSet {
     double* c[3];
   };
-  static ColumnSet tfx_particle_column_set(tfx_context* ctx, const char* const names[3]) {
+  static ColumnSet column_set(tfx_context* ctx, const char* const names[3]) {
     return {{tfx_particle_column(ctx, names[0]), tfx_particle_column(ctx, names[1]), tfx_particle_column(ctx, names[2])}};
   }
   // Whether any particle moved more than sqrt(beyond2) since the positions in `at`.
@@ -231,7 +231,7 @@ class ElectrostaticForces final : public usr::Module {
     return false;
   }
   static void remember_positions(tfx_context* ctx, const char* const names[3], const View& v) {
-    const ColumnSet at = tfx_particle_column_set(ctx, names);
+    const ColumnSet at = column_set(ctx, names);
     for (std::size_t a = 0; a < 3; ++a)
       if (at.c[a]) std::copy_n(v.x[a], v.n, at.c[a]);
   }
@@ -576,6 +576,11 @@ void validate(tfx_context* ctx) {
                       "DIPOLE_LR sums the charge per grid cell (seed eqs. 9-10): give the grid IMAX, JMAX (and KMAX "
                       "unless NO_K = .T.)");
   }
+  if (s.model == Model::DipoleLongRange && s.lr_exclude_sr && s.lr_interpolate)
+    tfx_input_error(ctx, "DES_ES_LR_EXCLUDE_SR", 0,
+                    "DES_ES_LR_EXCLUDE_SR = .T. takes out each short-range pair's cell-monopole share of the far "
+                    "field, which only the own-cell assignment has: set DES_ES_LR_INTERPOLATE = .F. with it "
+                    "(the cloud-in-cell default spreads each charge over 8 cells)");
   if (s.all_pairs)
     tfx_input_warning(ctx, "DES_ES_PAIRS", 0, "DES_ES_PAIRS = 'ALL' evaluates every pair (O(N^2)): for validation runs");
 }

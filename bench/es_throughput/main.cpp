@@ -95,16 +95,12 @@ struct Bench {
     ctx.wall_charges = &wall_charges;
     ctx.monitor_started = true;
     if (module) {
+      module->usr0(&ctx);  // sets DES_CHARGE_INIT (0) ...
+      // ... then the random charges, the same for every setting.
       std::mt19937_64 rng(2024);
       std::normal_distribution<double> charge(kChargeMean, kChargeSpread);
       double* q = tfx_particle_column(&ctx, "charge");
       for (std::size_t i = 0; i < solver->particles().size(); ++i) q[i] = charge(rng);
-      const int64_t* ids = solver->particles().integer(des::Int::Id);
-      (void)ids;
-      module->usr0(&ctx);
-      // usr0 set DES_CHARGE_INIT (0): put the random charges back, the same for every setting.
-      std::mt19937_64 again(2024);
-      for (std::size_t i = 0; i < solver->particles().size(); ++i) q[i] = charge(again);
     }
   }
 
@@ -162,7 +158,7 @@ Errors compare(const std::vector<double>& got, const std::vector<double>& refere
   return {std::sqrt(e2 / static_cast<double>(sample.size())) / rms_ref, std::sqrt(emax) / rms_ref};
 }
 
-// Replaces "KEY = value" settings of a keyword text by fresh-every-substep ones.
+// A setting's keywords with every force evaluated each substep (later keywords win).
 std::string every_substep(const std::string& keywords) {
   return keywords + "\nDES_ES_INTERVAL = 1  DES_ES_LR_INTERVAL = 1\n";
 }
@@ -263,8 +259,6 @@ int main(int argc, char** argv) {
   md << "\n## DIPOLE_LR against all pairs\n\nThe force of DIPOLE_LR (pairs within DES_ES_CUTOFF = 3 + the cell field) "
         "against DIPOLE with DES_ES_PAIRS = 'ALL' (every pair, O(N^2)) at the same positions, for the same sample.\n\n"
      << "| LR cut-off | placement | exclude SR pairs | RMS error | max error |\n|---|---|---|---|---|\n";
-  const std::size_t n_far = quick ? spec.particles() : std::min<std::size_t>(spec.particles(), 140000);
-  (void)n_far;
   Bench reference(spec, "DES_ES_MODEL = 'DIPOLE'  " + base + "  DES_ES_PAIRS = 'ALL'");
   // All pairs over 140k particles is 1e10 pair forces: evaluate only the sample's rows.
   std::vector<double> exact(3 * spec.particles(), 0.0);
@@ -291,6 +285,7 @@ int main(int argc, char** argv) {
     for (const char* placement : {"CENTRE", "CENTROID", "CENTRE, interpolated"})
       for (const char* exclude : {".FALSE.", ".TRUE."}) {
         const bool interpolated = std::string(placement).find("interpolated") != std::string::npos;
+        if (interpolated && std::string(exclude) == ".TRUE.") continue;  // refused: own-cell only
         Bench far_bench(spec, "DES_ES_MODEL = 'DIPOLE_LR'  " + base + "  DES_ES_LR_INTERVAL = 1  " + cut +
                            "  DES_ES_LR_PLACEMENT = '" + (interpolated ? "CENTRE" : placement) +
                            "'  DES_ES_LR_EXCLUDE_SR = " + exclude + "  DES_ES_LR_INTERPOLATE = " + (interpolated ? ".T." : ".F."));

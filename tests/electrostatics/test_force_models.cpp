@@ -86,6 +86,14 @@ TEST(EsForces, PoleReachingMaterialIsRefusedAtInput) {
   EXPECT_NE(missing.validate(forces()).find("DES_ES_DIELECTRIC(1)"), std::string::npos);
 }
 
+TEST(EsForces, ShortRangeExclusionNeedsTheOwnCellFarField) {
+  Harness cloud("DES_ES_MODEL = 'DIPOLE_LR'  DES_ES_DIELECTRIC(1) = 2.25  DES_ES_LR_EXCLUDE_SR = .T.\n");
+  EXPECT_NE(cloud.validate(forces()).find("DES_ES_LR_EXCLUDE_SR"), std::string::npos);
+  Harness own("DES_ES_MODEL = 'DIPOLE_LR'  DES_ES_DIELECTRIC(1) = 2.25  DES_ES_LR_EXCLUDE_SR = .T.  "
+              "DES_ES_LR_INTERPOLATE = .F.\n");
+  EXPECT_EQ(own.validate(forces()), "");
+}
+
 TEST(EsForces, ConductingWallImageAttractsWithTheEdmFactor) {
   // One particle 1.1 r above the bottom wall; the other far away and neutral.
   Harness h("DES_ES_MODEL = 'DIPOLE'  DES_ES_DIELECTRIC(1) = 2.25  DES_ES_WALL = 'CONDUCTING'\n");
