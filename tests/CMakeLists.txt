@@ -12,6 +12,7 @@ gtest_discover_tests(test_unit PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 file(GLOB TRIBOFIX_CLI_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp")
 add_executable(test_cli ${TRIBOFIX_CLI_TESTS})
 target_link_libraries(test_cli PRIVATE tribofix_core tribofix_warnings GTest::gtest_main)
+target_include_directories(test_cli PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(test_cli PRIVATE
   TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
   TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../cli/cli_support.h"
+#include "cli/cli_support.h"
 
 namespace fs = std::filesystem;
 

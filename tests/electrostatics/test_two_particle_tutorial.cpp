@@ -7,7 +7,7 @@
 #include <sstream>
 #include <vector>
 
-#include "../cli/cli_support.h"
+#include "cli/cli_support.h"
 #include "electrostatics/effective_dipole.h"
 
 namespace tribofix::testing {
