@@ -6,6 +6,8 @@ file(GLOB TRIBOFIX_GEOMETRY_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DI
 # grid/: the Cartesian staggered grid; fluid/: the gas solver (issue 4).
 file(GLOB TRIBOFIX_GRID_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/grid/*.cpp")
 file(GLOB TRIBOFIX_FLUID_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fluid/*.cpp")
+# parallel/: domain decomposition, halos, particle migration and ghosts, collective HDF5 (issue 7).
+file(GLOB TRIBOFIX_PARALLEL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/parallel/*.cpp")
 
 target_sources(tribofix_core PRIVATE
   input/diagnostics.cpp
@@ -21,6 +23,7 @@ target_sources(tribofix_core PRIVATE
   ${TRIBOFIX_GEOMETRY_SOURCES}
   ${TRIBOFIX_GRID_SOURCES}
   ${TRIBOFIX_FLUID_SOURCES}
+  ${TRIBOFIX_PARALLEL_SOURCES}
   run/usr_context.cpp
   run/plugin_builder.cpp
   run/plugin_loader.cpp

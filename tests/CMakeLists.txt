@@ -20,6 +20,8 @@ add_dependencies(test_cli tribofix)
 gtest_discover_tests(test_cli PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(usr)
+# MPI tests of the decomposition layer (label mpi; mpirun at 1, 2 and 4 ranks).
+add_subdirectory(parallel)
 
 # One GoogleTest executable per folder of tests: every .cpp in DIR becomes NAME, labelled LABEL,
 # with the tests folder on the include path and the executable's and sources' paths defined (for

@@ -1,0 +1,43 @@
+# MPI tests of the decomposition layer (model/parallel, docs/parallel.md): one GoogleTest
+# executable per test program with an MPI-aware main (mpi_test_main.cpp: a failure on any rank
+# fails the run), each registered as  mpirun --allow-run-as-root --oversubscribe -np N <exe>
+# for N = 1, 2, 4, label "mpi". RESOURCE_LOCK keeps ctest -j from starting several MPI runs on
+# the two cores at once.
+add_library(tribofix_mpi_test_main STATIC mpi_test_main.cpp)
+target_link_libraries(tribofix_mpi_test_main PUBLIC tribofix_core GTest::gtest PRIVATE tribofix_warnings)
+target_include_directories(tribofix_mpi_test_main PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
+
+set(TRIBOFIX_MPIRUN "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe)
+
+# tribofix_mpi_test(NAME [ARGS ...]): NAME.cpp, run at 1, 2 and 4 ranks.
+function(tribofix_mpi_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE tribofix_mpi_test_main tribofix_warnings)
+  foreach(ranks 1 2 4)
+    add_test(NAME parallel.${name}.np${ranks}
+             COMMAND ${TRIBOFIX_MPIRUN} -np ${ranks} $<TARGET_FILE:${name}> ${ARGN})
+    set_tests_properties(parallel.${name}.np${ranks} PROPERTIES
+      LABELS mpi PROCESSORS ${ranks} RESOURCE_LOCK mpi TIMEOUT 120)
+  endforeach()
+endfunction()
+
+tribofix_mpi_test(test_decomposition)
+tribofix_mpi_test(test_halo)
+tribofix_mpi_test(test_particles)
+tribofix_mpi_test(test_particle_io)
+
+# N -> M restart: a file written by 2 ranks, read at 1 and at 4 ranks (separate mpirun runs; the
+# fixture orders them and ctest -R of a reader pulls the writer in).
+set(_pio_file "${CMAKE_CURRENT_BINARY_DIR}/particles_written_np2.h5")
+add_test(NAME parallel.particle_io.write_np2
+         COMMAND ${TRIBOFIX_MPIRUN} -np 2 $<TARGET_FILE:test_particle_io>
+                 --gtest_filter=ParallelParticleIoAcrossRuns.Write --write=${_pio_file})
+set_tests_properties(parallel.particle_io.write_np2 PROPERTIES
+  LABELS mpi PROCESSORS 2 RESOURCE_LOCK mpi TIMEOUT 120 FIXTURES_SETUP pio_np2_file)
+foreach(ranks 1 4)
+  add_test(NAME parallel.particle_io.read_np2_file_np${ranks}
+           COMMAND ${TRIBOFIX_MPIRUN} -np ${ranks} $<TARGET_FILE:test_particle_io>
+                   --gtest_filter=ParallelParticleIoAcrossRuns.Read --read=${_pio_file})
+  set_tests_properties(parallel.particle_io.read_np2_file_np${ranks} PROPERTIES
+    LABELS mpi PROCESSORS ${ranks} RESOURCE_LOCK mpi TIMEOUT 120 FIXTURES_REQUIRED pio_np2_file)
+endforeach()
