@@ -52,9 +52,10 @@ inline std::uint32_t cell_coordinate(double x, double lo, double inv, std::uint3
 
 }  // namespace
 
-std::size_t NeighborList::add_pair_payload(std::size_t width) {
+std::size_t NeighborList::add_pair_payload(std::size_t width, Orientation orientation) {
   if (width == 0) throw std::invalid_argument("NeighborList: a pair payload needs a width of at least 1");
   payload_widths_.push_back(width);
+  payload_orientations_.push_back(orientation);
   payloads_.emplace_back(partners_.size() * width, 0.0);
   return payloads_.size() - 1;
 }
@@ -141,6 +142,7 @@ void NeighborList::bin_particles(const ParticleStore& store) {
 void NeighborList::collect_carried_payloads() {
   carry_keys_.clear();
   carry_values_.clear();
+  carry_row_has_larger_id_.clear();
   if (!built_ || payloads_.empty()) return;
   const std::size_t handles = payloads_.size();
   for (std::size_t i = 0; i < n_built_; ++i) {
@@ -152,6 +154,7 @@ void NeighborList::collect_carried_payloads() {
       }
       if (!nonzero) continue;
       carry_keys_.push_back(pair_key(ids_[i], ids_[partners_[s]]));
+      carry_row_has_larger_id_.push_back(ids_[i] > ids_[partners_[s]] ? 1 : 0);
       for (std::size_t h = 0; h < handles; ++h) {
         const double* p = payloads_[h].data() + s * payload_widths_[h];
         carry_values_.insert(carry_values_.end(), p, p + payload_widths_[h]);
@@ -191,10 +194,17 @@ void NeighborList::restore_payloads() {
       std::size_t h = table_hash(key, 64 - bits);
       while (table_keys_[h] != kEmptyKey) {
         if (table_keys_[h] == key) {
-          const double* src = carry_values_.data() + table_entries_[h] * total_width;
+          const std::uint32_t entry = table_entries_[h];
+          const double* src = carry_values_.data() + entry * total_width;
+          // The re-sort may have turned the pair round (the other particle is now the row).
+          const bool turned = (id_i > ids_[partners_[s]]) != (carry_row_has_larger_id_[entry] != 0);
           for (std::size_t p = 0; p < payloads_.size(); ++p) {
             const std::size_t w = payload_widths_[p];
-            std::copy(src, src + w, payloads_[p].data() + s * w);
+            double* dst = payloads_[p].data() + s * w;
+            if (turned && payload_orientations_[p] == Orientation::Antisymmetric)
+              for (std::size_t k = 0; k < w; ++k) dst[k] = -src[k];
+            else
+              std::copy(src, src + w, dst);
             src += w;
           }
           break;

@@ -47,7 +47,11 @@ class NeighborList {
   explicit NeighborList(Settings settings) : settings_(settings) {}
 
   // A per-pair payload of `width` doubles; returns its handle. Register before the first build.
-  std::size_t add_pair_payload(std::size_t width);
+  // Orientation::Antisymmetric: the values belong to the pair taken from its row particle to its
+  // partner and change sign when a rebuild lists the pair the other way round (the tangential
+  // spring: i's displacement relative to j); Symmetric values (contact state) are copied as they are.
+  enum class Orientation { Symmetric, Antisymmetric };
+  std::size_t add_pair_payload(std::size_t width, Orientation orientation = Orientation::Symmetric);
   double* payload(std::size_t handle);
   std::size_t payload_width(std::size_t handle) const;
 
@@ -96,11 +100,13 @@ class NeighborList {
   std::vector<std::int64_t> ids_;
   // Payloads: width and data (slot-major, width doubles a slot) per handle.
   std::vector<std::size_t> payload_widths_;
+  std::vector<Orientation> payload_orientations_;
   std::vector<LargeVector<double>> payloads_;
   // Carrying across a rebuild: the old slots with a non-zero payload, as (min id, max id) keys,
   // their values (all handles, packed), and an open-addressing table key -> carried entry.
   std::vector<std::uint64_t> carry_keys_;
   std::vector<double> carry_values_;
+  std::vector<std::uint8_t> carry_row_has_larger_id_;  // per carried entry: how the old list held the pair
   std::vector<std::uint64_t> table_keys_;
   std::vector<std::uint32_t> table_entries_;
   // Linked cells: grid, cell of each particle, particles of each cell (counting sort, CSR).

@@ -450,6 +450,42 @@ TEST(NeighborList, SteadyStateKeepsItsBuffers) {
   }
 }
 
+// A re-sort that lists a pair the other way round (the partner becomes the row) must turn an
+// antisymmetric payload (the tangential spring: the row's displacement relative to its partner)
+// and copy a symmetric one (the contact state) unchanged.
+TEST(NeighborList, TurnedPairNegatesAntisymmetricPayloads) {
+  ParticleStore store;
+  store.add(1.0e-3, 1.0e-3, 1.0e-3, 1e-4, 2500.0, 1);
+  store.add(1.19e-3, 1.0e-3, 1.0e-3, 1e-4, 2500.0, 1);
+  NeighborList list({2e-5, 0, 0});
+  const std::size_t spring = list.add_pair_payload(3, NeighborList::Orientation::Antisymmetric);
+  const std::size_t state = list.add_pair_payload(2);
+  list.build(store, cube(3e-3));
+  ASSERT_EQ(list.pair_count(), 1u);
+  const auto row_id = [&] {
+    const auto offsets = list.offsets();
+    for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
+      if (offsets[i + 1] > offsets[i]) return store.integer(Int::Id)[i];
+    return std::int64_t{-1};
+  };
+  const std::int64_t first_row = row_id();
+  double* sp = list.payload(spring);
+  sp[0] = 1.0, sp[1] = -2.0, sp[2] = 3.0;
+  double* st = list.payload(state);
+  st[0] = 1.0, st[1] = 5e-6;
+  const std::uint32_t swap[2] = {1, 0};
+  store.permute(swap);
+  list.build(store, cube(3e-3));
+  ASSERT_EQ(list.pair_count(), 1u);
+  const double sign = row_id() == first_row ? 1.0 : -1.0;
+  EXPECT_EQ(sign, -1.0) << "the swap was meant to turn the pair round";
+  EXPECT_EQ(list.payload(spring)[0], sign * 1.0);
+  EXPECT_EQ(list.payload(spring)[1], sign * -2.0);
+  EXPECT_EQ(list.payload(spring)[2], sign * 3.0);
+  EXPECT_EQ(list.payload(state)[0], 1.0);
+  EXPECT_EQ(list.payload(state)[1], 5e-6);
+}
+
 TEST(NeighborList, RejectsBadSettingsAndIds) {
   ParticleStore store;
   store.add(0.0, 0.0, 0.0, 1e-4, 2500.0, 1);
