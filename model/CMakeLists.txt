@@ -33,6 +33,7 @@ target_sources(tribofix_core PRIVATE
   run/restart_file.cpp
   run/run_loop.cpp
   run/run_validation.cpp
+  run/resource_limits.cpp
   run/usr_plugin_module.cpp
   run/dem_step.cpp
   run/cfd_dem_link.cpp

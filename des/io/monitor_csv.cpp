@@ -40,7 +40,10 @@ std::string read_all(const std::filesystem::path& file) {
 
 }  // namespace
 
-MonitorCsv::MonitorCsv(std::filesystem::path file) : file_(std::move(file)) {}
+MonitorCsv::MonitorCsv(std::filesystem::path file, std::filesystem::path superseded)
+    : file_(std::move(file)), superseded_(std::move(superseded)) {
+  if (superseded_.empty()) superseded_ = file_.parent_path() / (file_.stem().string() + "_superseded");
+}
 
 std::filesystem::path MonitorCsv::path_for(const std::filesystem::path& run_dir, const std::string& run_name) {
   return run_dir / (run_name + "_monitor.csv");
@@ -86,9 +89,13 @@ std::size_t MonitorCsv::start(bool restart, double restart_time) {
     const std::string text = read_all(file_);
     std::vector<std::string> lines;
     std::size_t start = 0;
+    std::string cut_short;
     while (start < text.size()) {
       const std::size_t end = text.find('\n', start);
-      if (end == std::string::npos) break;  // a row cut short by a crash: not kept
+      if (end == std::string::npos) {
+        cut_short = text.substr(start);  // a row cut short by a crash: not a row, but kept aside
+        break;
+      }
       lines.push_back(text.substr(start, end - start));
       start = end + 1;
     }
@@ -105,18 +112,24 @@ std::size_t MonitorCsv::start(bool restart, double restart_time) {
                                  "the run that wrote the file");
     const double limit = restart_time + 1e-12 * std::abs(restart_time);
     std::string rebuilt = join_fields(names) + "\n";
+    std::string later = lines.empty() ? std::string() : lines.front() + "\n";  // the old header
     for (std::size_t r = 1; r < lines.size(); ++r) {
       const std::vector<std::string> fields = split_fields(lines[r]);
       char* end = nullptr;
       const double t = std::strtod(fields.front().c_str(), &end);
       if (end == fields.front().c_str() || t > limit) {
         ++dropped;
+        later += lines[r] + "\n";
         continue;
       }
       std::vector<std::string> row(names.size());
       for (std::size_t i = 0; i < old_names.size() && i < fields.size(); ++i) row[new_position[old_names[i]]] = fields[i];
       rebuilt += join_fields(row) + "\n";
     }
+    // The rows past the restart time go aside before the file is cut back: a crash in between
+    // leaves them in both places, never in neither.
+    if (dropped > 0 || !cut_short.empty())
+      write_aside(superseded_, file_.filename().string(), later + cut_short + (cut_short.empty() ? "" : "\n"));
     if (rebuilt != text) write_text_atomically(file_, rebuilt);
   }
   out_.reset(std::fopen(file_.c_str(), "ab"));
@@ -145,6 +158,12 @@ void MonitorCsv::write_row(double time) {
     c.value.reset();
   }
   line += '\n';
+  if (fault_due(FaultPoint::MonitorRow)) {
+    // The crash-test hook: half a row on disk, then the crash.
+    std::fwrite(line.data(), 1, line.size() / 2, out_.get());
+    std::fflush(out_.get());
+    kill_now();
+  }
   if (std::fwrite(line.data(), 1, line.size(), out_.get()) != line.size() || std::fflush(out_.get()) != 0)
     throw std::runtime_error("cannot append to " + file_.string() + " (disk full?)");
 }

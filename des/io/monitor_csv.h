@@ -6,10 +6,16 @@
 // unset value is an empty field (NaN in pandas).
 //
 // A NEW run creates the file and never overwrites one. RESTART_1 keeps every row up to the
-// restart time (rows after it were written by a run that stopped after that restart, and are
-// written again as the continued run reaches them), then appends; when the continued run has
-// more columns, the kept rows get empty fields for them. A restart that would drop a column
-// is refused, so nothing a run wrote is lost.
+// restart time in place (rows after it were written by a run that stopped after that restart, and
+// are written again as the continued run reaches them: they are moved, with the old header and a
+// last row a crash cut short, to a file of the same name in the superseded folder), then appends;
+// when the continued run has more columns, the kept rows get empty fields for them. A restart that
+// would drop a column is refused, so nothing a run wrote is lost.
+//
+// Crash safety: rows are appended (O_APPEND) and flushed one at a time, so a crash loses at most
+// the row being written, never an earlier one; the file is only ever replaced whole, by rename
+// (a new file's header, the restart's rewrite). A last row without its line end (the crash cut
+// it) is not taken as a row by a restart.
 #pragma once
 
 #include <cstdio>
@@ -21,13 +27,17 @@
 #include <string_view>
 #include <vector>
 
+#include "des/io/atomic_file.h"  // superseded_folder, for the constructor
+
 namespace tribofix::des::io {
 
 class MonitorCsv {
  public:
   using Provider = std::function<double()>;
 
-  explicit MonitorCsv(std::filesystem::path file);
+  // superseded: the folder for the rows a restart moves out (superseded_folder(RUN_DIR,
+  // RUN_NAME)); empty = FILE_STEM_superseded next to the file.
+  explicit MonitorCsv(std::filesystem::path file, std::filesystem::path superseded = {});
   static std::filesystem::path path_for(const std::filesystem::path& run_dir, const std::string& run_name);
 
   // Before start(). Names are unique and contain no ',', '"' or line break (std::invalid_argument).
@@ -55,6 +65,7 @@ class MonitorCsv {
     std::optional<double> value;
   };
   std::filesystem::path file_;
+  std::filesystem::path superseded_;
   std::vector<Column> columns_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> out_{nullptr, &std::fclose};
 };

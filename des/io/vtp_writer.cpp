@@ -145,6 +145,16 @@ std::string read_text(const std::filesystem::path& file) {
   return text;
 }
 
+// A .pvd collection of entries.
+std::string pvd_text(const std::vector<PvdEntry>& entries) {
+  std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"" +
+                     std::string(byte_order()) + "\">\n  <Collection>\n";
+  for (const PvdEntry& e : entries)
+    text += "    <DataSet timestep=\"" + format_real(e.time) + "\" group=\"\" part=\"0\" file=\"" +
+            xml_escape(e.file) + "\"/>\n";
+  return text + "  </Collection>\n</VTKFile>\n";
+}
+
 }  // namespace
 
 std::string des_usr_var_column(int i) { return "des_usr_var(" + std::to_string(i) + ")"; }
@@ -187,6 +197,7 @@ std::vector<VtpSeriesSettings> vtp_series_from_deck(const input::Deck& deck, con
       s.frame_digits = 4;
       s.time_dependent_filename = time_dependent;
       s.folder = vtu_dir == "." ? "" : vtu_dir;
+      s.run_name = run_name;
       out.push_back(std::move(s));
     }
   }
@@ -205,6 +216,7 @@ std::vector<VtpSeriesSettings> vtp_series_from_deck(const input::Deck& deck, con
     s.frame_digits = 5;
     const std::string vtp_dir = deck.string("VTP_DIR");
     s.folder = vtp_dir == "." ? "" : vtp_dir;
+    s.run_name = run_name;
     out.push_back(std::move(s));
   }
   return out;
@@ -329,6 +341,10 @@ std::string VtpSeries::vtp_name(int frame) const {
 
 std::filesystem::path VtpSeries::vtp_path(int frame) const { return run_dir_ / vtp_name(frame); }
 
+std::filesystem::path VtpSeries::superseded() const {
+  return superseded_folder(run_dir_, settings_.run_name.empty() ? settings_.filebase : settings_.run_name);
+}
+
 std::vector<std::filesystem::path> VtpSeries::existing_outputs() const {
   std::vector<std::filesystem::path> out;
   std::error_code ec;
@@ -357,6 +373,7 @@ void VtpSeries::start(double time, double dt, bool restart) {
                                "the VTK series " + settings_.filebase + ": move them away, change the file "
                                "base name, or continue with RUN_TYPE = 'RESTART_1'");
   } else if (std::filesystem::exists(pvd_path())) {
+    std::vector<PvdEntry> later;
     remove_stale_temporaries(folder, settings_.filebase);
     remove_stale_temporaries(run_dir_, settings_.filebase + ".pvd");
     const std::string text = read_text(pvd_path());
@@ -374,11 +391,27 @@ void VtpSeries::start(double time, double dt, bool restart) {
       entry.time = std::strtod(step->c_str(), nullptr);
       entry.file = *file;
       entry.frame = frame_of(*file).value_or(next_frame_);
-      if (entry.time > limit) continue;
+      if (entry.time > limit) {
+        later.push_back(std::move(entry));
+        continue;
+      }
       next_frame_ = std::max(next_frame_, entry.frame + 1);
       entries_.push_back(std::move(entry));
     }
     if (!settings_.time_dependent_filename && entries_.size() > 1) entries_.erase(entries_.begin(), entries_.end() - 1);
+    // Frames after the restart time would be overwritten as the continued run reaches them: they
+    // move aside, with a .pvd listing them, so that nothing the stopped run wrote is lost.
+    std::vector<PvdEntry> moved;
+    for (PvdEntry& entry : later) {
+      const std::filesystem::path file = run_dir_ / entry.file;
+      std::error_code exists_ec;
+      if (!std::filesystem::exists(file, exists_ec)) continue;
+      if (std::any_of(entries_.begin(), entries_.end(), [&](const PvdEntry& kept) { return kept.file == entry.file; }))
+        continue;  // TIME_DEPENDENT_FILENAME = .F.: one file, listed for a kept time too
+      entry.file = set_aside(file, superseded()).filename().string();
+      moved.push_back(std::move(entry));
+    }
+    if (!moved.empty()) write_aside(superseded(), pvd_path().filename().string(), pvd_text(moved));
   }
   std::error_code ec;
   if (!settings_.folder.empty()) std::filesystem::create_directories(folder, ec);
@@ -403,6 +436,11 @@ std::filesystem::path VtpSeries::write(const ParticleStore& store, double time) 
     for (std::size_t c = static_cast<std::size_t>(Real::Count); c < store.real_column_count(); ++c)
       fields.push_back(real_field(store.real_column_name(c), store.real_column_name(c)));
   const std::filesystem::path file = vtp_path(frame);
+  std::error_code ec;
+  if (settings_.time_dependent_filename && std::filesystem::exists(file, ec)) {
+    // A frame the .pvd does not list: written by a run killed before it rewrote the .pvd. Kept.
+    set_aside(file, superseded());
+  }
   write_vtp_file(file, store, selected, fields, time);
   PvdEntry entry{time, vtp_name(frame), frame};
   if (!settings_.time_dependent_filename) entries_.clear();
@@ -412,15 +450,7 @@ std::filesystem::path VtpSeries::write(const ParticleStore& store, double time) 
   return file;
 }
 
-void VtpSeries::write_pvd() const {
-  std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"" +
-                     std::string(byte_order()) + "\">\n  <Collection>\n";
-  for (const PvdEntry& e : entries_)
-    text += "    <DataSet timestep=\"" + format_real(e.time) + "\" group=\"\" part=\"0\" file=\"" +
-            xml_escape(e.file) + "\"/>\n";
-  text += "  </Collection>\n</VTKFile>\n";
-  write_text_atomically(pvd_path(), text);
-}
+void VtpSeries::write_pvd() const { write_text_atomically(pvd_path(), pvd_text(entries_)); }
 
 VtpOutput::VtpOutput(std::vector<VtpSeriesSettings> settings, const std::filesystem::path& run_dir) {
   for (VtpSeriesSettings& s : settings) series_.emplace_back(std::move(s), run_dir);

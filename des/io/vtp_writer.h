@@ -70,6 +70,7 @@ struct VtpSeriesSettings {
   int frame_digits = 4;
   bool time_dependent_filename = true;
   std::filesystem::path folder;        // of the .vtp files, relative to the run folder; empty = it
+  std::string run_name;                // names the superseded folder; empty = the file base
 };
 
 // The series the deck asks for: VTK particle regions (WRITE_VTK_FILES) and the legacy files
@@ -95,7 +96,9 @@ class VtpSeries {
   VtpSeries(VtpSeriesSettings settings, std::filesystem::path run_dir);
 
   // A new run refuses (std::runtime_error) when the series' .pvd or .vtp files exist; a continued
-  // run keeps the .pvd entries up to time and numbers on from them (as MFIX's RESTART_1).
+  // run keeps the .pvd entries up to time and numbers on from them (as MFIX's RESTART_1, which
+  // then overwrites the later frames: here the frames after time move to the superseded folder,
+  // with a .pvd of their own, before anything is written).
   void start(double time, double dt, bool restart);
   // Writes when the interval (and the region's time window) says so; true when it wrote.
   bool maybe_write(const ParticleStore& store, double time, double dt);
@@ -105,6 +108,7 @@ class VtpSeries {
   VtpSeriesSettings& settings() { return settings_; }
   std::filesystem::path pvd_path() const;
   std::filesystem::path vtp_path(int frame) const;
+  std::filesystem::path superseded() const;  // superseded_folder(run folder, run_name)
   const std::vector<PvdEntry>& entries() const { return entries_; }
   // Files of this series that exist now (the .pvd and its .vtp files).
   std::vector<std::filesystem::path> existing_outputs() const;

@@ -1,13 +1,14 @@
 #include "model/fluid/gas_snapshot.h"
 
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+
+#include "des/io/atomic_file.h"
 
 namespace tribofix::fluid {
 namespace {
@@ -68,9 +69,9 @@ void GasSnapshots::maybe_write(const GasSolver& solver, double time, bool force)
 
 void GasSnapshots::write_snapshot(const GasSolver& solver, const std::filesystem::path& file, double time) const {
   const grid::CartesianGrid& g = solver.grid();
-  const std::filesystem::path temporary = file.string() + ".tmp." + std::to_string(::getpid());
+  const std::filesystem::path temporary = des::io::temporary_path(file);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  {
+  try {
     H5Id h5(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!h5.ok()) throw std::runtime_error("cannot create " + temporary.string());
     const std::vector<hsize_t> dims{static_cast<hsize_t>(g.cells(2)), static_cast<hsize_t>(g.cells(1)),
@@ -95,10 +96,16 @@ void GasSnapshots::write_snapshot(const GasSolver& solver, const std::filesystem
     H5Id attribute(H5Acreate2(h5.get(), "time", H5T_NATIVE_DOUBLE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     if (!attribute.ok() || H5Awrite(attribute.get(), H5T_NATIVE_DOUBLE, &time) < 0)
       throw std::runtime_error("writing the time of " + file.string() + " failed");
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);  // the half-written file goes, the outputs stay
+    throw;
   }
+  // A snapshot of this number exists only when a run wrote it after the restart this run continues
+  // from, and then stopped: kept in the superseded folder, not overwritten.
   std::error_code ec;
-  std::filesystem::rename(temporary, file, ec);
-  if (ec) throw std::runtime_error("cannot rename " + temporary.string() + " to " + file.string() + ": " + ec.message());
+  if (std::filesystem::exists(file, ec)) des::io::set_aside(file, des::io::superseded_folder(run_dir_, run_name_));
+  des::io::commit_file(temporary, file);  // fsync, rename, fsync of the folder
 }
 
 void GasSnapshots::write_xdmf(const GasSolver& solver) const {
@@ -129,15 +136,7 @@ void GasSnapshots::write_xdmf(const GasSolver& solver) const {
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";
   const std::filesystem::path target = run_dir_ / (run_name_ + "_gas.xmf");
-  const std::filesystem::path temporary = target.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary);
-    out << x.str();
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, target, ec);
-  if (ec) throw std::runtime_error("cannot rename " + temporary.string() + " to " + target.string());
+  des::io::write_text_atomically(target, x.str());
 }
 
 }  // namespace tribofix::fluid

@@ -4,7 +4,9 @@
 // 3DRectMesh with cell-centred attributes). Written at the SPX_DT interval (MFIX writes the SP1
 // EP_G, SP2 P_G and SP3 gas velocity files at SPX_DT(1..3); the smallest of the three is used),
 // at the start of a new run and never twice at the same time. Files go to a temporary name and
-// are renamed.
+// are renamed. In CFD-DEM runs the particle snapshots carry the gas fields too (group /gas,
+// des::io::GridSnapshot, from model/run/cfd_dem_link), so ParaView shows both phases from one
+// RUN_NAME_particles.xmf.
 #pragma once
 
 #include <filesystem>

@@ -117,8 +117,9 @@ std::string csv_field(const std::string& text) {
   return quoted + "\"";
 }
 
-std::string now_text() {
-  const std::time_t t = std::time(nullptr);
+// Local time, ISO 8601 to the second; `seconds_ago` back from now (an attempt's start from its end).
+std::string now_text(double seconds_ago = 0.0) {
+  const std::time_t t = std::time(nullptr) - static_cast<std::time_t>(std::llround(seconds_ago));
   std::tm tm{};
   ::localtime_r(&t, &tm);
   char buffer[64];
@@ -663,20 +664,7 @@ int batch_main(int argc, char** argv) {
     for (std::size_t n = 0; n < s.overrides.size(); ++n)
       input::parse_override(s.overrides[n], s.positions[n], deck, diagnostics);
     input::parse_override("RUN_TYPE=NEW", 0, deck, diagnostics);
-    std::set<std::string> reported;
-    for (const input::Diagnostic& d : diagnostics.all())
-      if (d.severity == input::Severity::Error) reported.insert(d.keyword);
-    const bool unreadable = !diagnostics.all().empty() && diagnostics.all().front().where.line == 0 &&
-                            diagnostics.has_errors() && deck.entries().empty();
-    if (!unreadable) {
-      input::Diagnostics checks;
-      for (const input::Validator validate : input_validators()) validate(deck, o.input_file.string(), checks);
-      for (const input::Diagnostic& d : checks.all()) {
-        if (d.severity == input::Severity::Error && reported.count(d.keyword)) continue;
-        if (d.severity == input::Severity::Error) diagnostics.error(d.where, d.keyword, d.message);
-        else diagnostics.warning(d.where, d.keyword, d.message);
-      }
-    }
+    validate_input(deck, o.input_file.string(), diagnostics);
     for (const input::Diagnostic& d : diagnostics.all()) problems.add(d, s.name);
     if (diagnostics.has_errors()) {
       errors += diagnostics.error_count();
@@ -839,7 +827,7 @@ int batch_main(int argc, char** argv) {
     const batch::ChildResult& r = outcome.result;
     {
       std::ofstream attempts(s.dir / kAttemptsName, std::ios::app);
-      attempts << now_text() << "," << spec_run_type[k] << ","
+      attempts << now_text(r.wall_seconds) << "," << spec_run_type[k] << ","
                << (r.exited ? std::to_string(r.code) : "signal " + std::to_string(r.code)) << "," << number(r.wall_seconds)
                << "\n";
     }

@@ -202,21 +202,7 @@ int tribofix_main(int argc, char** argv) {
     input::parse_override(cl.overrides[n], cl.override_positions[n], deck, diagnostics);
 
   // Cross-keyword checks; a keyword whose own line was already wrong is not reported twice.
-  std::set<std::string> reported;
-  for (const input::Diagnostic& d : diagnostics.all())
-    if (d.severity == input::Severity::Error) reported.insert(d.keyword);
-  if (!diagnostics.all().empty() && diagnostics.all().front().where.line == 0 && diagnostics.has_errors() &&
-      deck.entries().empty()) {
-    // The file could not be read at all: checks of its keywords would only add noise.
-  } else {
-    input::Diagnostics checks;
-    for (const input::Validator validate : input_validators()) validate(deck, file_label, checks);
-    for (const input::Diagnostic& d : checks.all()) {
-      if (d.severity == input::Severity::Error && reported.count(d.keyword)) continue;
-      if (d.severity == input::Severity::Error) diagnostics.error(d.where, d.keyword, d.message);
-      else diagnostics.warning(d.where, d.keyword, d.message);
-    }
-  }
+  validate_input(deck, file_label, diagnostics);
   diagnostics.print(std::cerr);
   if (diagnostics.has_errors()) {
     std::cerr << "tribofix: " << diagnostics.error_count() << " error" << (diagnostics.error_count() == 1 ? "" : "s")

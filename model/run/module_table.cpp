@@ -1,6 +1,8 @@
 #include "model/run/module_table.h"
 
 #include <array>
+#include <set>
+#include <string>
 
 #include "des/coupling/coupling_keywords.h"
 #include "des/dem_setup.h"
@@ -12,6 +14,7 @@
 #include "model/fluid/gas_settings.h"
 #include "model/fluid/gas_setup.h"
 #include "model/input/core_keywords.h"
+#include "model/run/resource_limits.h"
 #include "model/run/run_validation.h"
 #include "model/run/usr_context.h"
 #include "model/run/usr_plugin_module.h"
@@ -61,10 +64,34 @@ void validate_cfd_dem(const input::Deck& deck, const std::string& input_file, in
 }
 }  // namespace
 
+namespace {
+// The gas checks build the solver, arrays included: only for a grid that fits in memory (a grid
+// that does not is refused by validate_resource_limits, through validate_run_control).
+void validate_gas_if_it_fits(const input::Deck& deck, const std::string& input_file, input::Diagnostics& diagnostics) {
+  if (grid_fits_in_memory(deck)) fluid::validate_gas(deck, input_file, diagnostics);
+}
+}  // namespace
+
 std::vector<input::Validator> input_validators() {
-  return {input::check_required,          validate_run_control, des::validate_dem, fluid::validate_gas,
+  return {input::check_required,          validate_run_control, des::validate_dem, validate_gas_if_it_fits,
           validate_cfd_dem,               des::validate_particle_sources, des::io::validate_particle_output,
           validate_modules};
+}
+
+void validate_input(const input::Deck& deck, const std::string& input_file, input::Diagnostics& diagnostics) {
+  const bool unreadable = !diagnostics.all().empty() && diagnostics.all().front().where.line == 0 &&
+                          diagnostics.has_errors() && deck.entries().empty();
+  if (unreadable) return;
+  std::set<std::string> reported;
+  for (const input::Diagnostic& d : diagnostics.all())
+    if (d.severity == input::Severity::Error) reported.insert(d.keyword);
+  input::Diagnostics checks;
+  for (const input::Validator validate : input_validators()) validate(deck, input_file, checks);
+  for (const input::Diagnostic& d : checks.all()) {
+    if (d.severity == input::Severity::Error && reported.count(d.keyword)) continue;
+    if (d.severity == input::Severity::Error) diagnostics.error(d.where, d.keyword, d.message);
+    else diagnostics.warning(d.where, d.keyword, d.message);
+  }
 }
 
 }  // namespace tribofix::run

@@ -1,9 +1,8 @@
 #include "model/run/restart_file.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cstdio>
+
+#include "des/io/atomic_file.h"
 
 namespace tribofix::run {
 namespace {
@@ -19,6 +18,11 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   hid_t get() const { return id_; }
   bool ok() const { return id_ >= 0; }
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
 
  private:
   hid_t id_;
@@ -45,13 +49,6 @@ void write_string_attribute(hid_t where, const char* name, const std::string& te
   write_attribute(where, name, type.get(), text.c_str());
 }
 
-void sync_path(const std::filesystem::path& path, int flags) {
-  const int fd = ::open(path.c_str(), flags);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
 }  // namespace
 
 std::filesystem::path restart_path(const std::filesystem::path& run_dir, const std::string& run_name) {
@@ -60,38 +57,50 @@ std::filesystem::path restart_path(const std::filesystem::path& run_dir, const s
 
 void write_restart(const std::filesystem::path& file, const RunState& state, const std::string& run_name,
                    const std::vector<const RestartSection*>& sections) {
-  const std::filesystem::path temporary = file.string() + ".tmp." + std::to_string(::getpid());
+  const std::filesystem::path temporary = des::io::temporary_path(file);
   try {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by us, not printed by HDF5
     Handle h5(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!h5.ok()) throw RestartError("cannot create the restart file " + temporary.string());
-    Handle run(H5Gcreate2(h5.get(), "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    const int version = kRestartFormatVersion;
-    write_attribute(run.get(), "format_version", H5T_NATIVE_INT, &version);
-    write_attribute(run.get(), "time", H5T_NATIVE_DOUBLE, &state.time);
-    write_attribute(run.get(), "dt", H5T_NATIVE_DOUBLE, &state.dt);
-    write_attribute(run.get(), "nstep", H5T_NATIVE_LONG, &state.nstep);
-    write_string_attribute(run.get(), "run_name", run_name);
+    {
+      Handle run(H5Gcreate2(h5.get(), "run", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      if (!run.ok()) throw RestartError("cannot create the restart group /run in " + temporary.string());
+      const int version = kRestartFormatVersion;
+      write_attribute(run.get(), "format_version", H5T_NATIVE_INT, &version);
+      write_attribute(run.get(), "time", H5T_NATIVE_DOUBLE, &state.time);
+      write_attribute(run.get(), "dt", H5T_NATIVE_DOUBLE, &state.dt);
+      write_attribute(run.get(), "nstep", H5T_NATIVE_LONG, &state.nstep);
+      write_string_attribute(run.get(), "run_name", run_name);
+    }
+    bool first = true;
     for (const RestartSection* section : sections) {
-      Handle group(H5Gcreate2(h5.get(), section->name(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-      if (!group.ok()) throw RestartError(std::string("cannot create restart group ") + section->name());
-      section->write(group.get());
+      {
+        Handle group(H5Gcreate2(h5.get(), section->name(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+        if (!group.ok()) throw RestartError(std::string("cannot create restart group ") + section->name());
+        section->write(group.get());
+      }
+      if (first && des::io::fault_due(des::io::FaultPoint::RestartWrite)) {
+        // The crash-test hook: part of the temporary on disk, the rest never written.
+        H5Fflush(h5.get(), H5F_SCOPE_GLOBAL);
+        des::io::kill_now();
+      }
+      first = false;
     }
     if (H5Fflush(h5.get(), H5F_SCOPE_GLOBAL) < 0) throw RestartError("cannot flush " + temporary.string());
+    // The close writes the last metadata: its failure means a broken file, which must not replace
+    // the previous restart.
+    if (H5Fclose(h5.release()) < 0) throw RestartError("cannot close " + temporary.string() + " (disk full?)");
   } catch (...) {
     // The previous restart stays as it was; the half-written one goes.
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
     throw;
   }
-  sync_path(temporary, O_RDONLY);
-  std::error_code ec;
-  std::filesystem::rename(temporary, file, ec);
-  if (ec) {
-    std::filesystem::remove(temporary);
-    throw RestartError("cannot rename " + temporary.string() + " to " + file.string() + ": " + ec.message());
+  try {
+    des::io::commit_file(temporary, file);  // fsync, rename over the previous restart, fsync the folder
+  } catch (const std::runtime_error& e) {
+    throw RestartError(e.what());
   }
-  sync_path(file.parent_path().empty() ? "." : file.parent_path(), O_RDONLY | O_DIRECTORY);
 }
 
 RunState read_restart(const std::filesystem::path& file, const std::vector<RestartSection*>& sections) {

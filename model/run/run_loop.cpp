@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <system_error>
 
+#include "des/io/atomic_file.h"
 #include "model/run/module_state.h"
 #include "model/run/module_table.h"
 #include "model/run/restart_file.h"
@@ -19,6 +21,9 @@ namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
 
+// Every SIGINT/SIGTERM only asks for the clean stop, a repeated one too: a Ctrl-C on `tribofix
+// batch` reaches its runs twice (from the terminal and forwarded), and must still end them with a
+// restart. SIGKILL ends a run at once and loses nothing either (docs/robustness_crash.md).
 extern "C" void remember_signal(int signal_number) { g_signal = signal_number; }
 
 // SIGINT/SIGTERM end the run cleanly after the current step (restart written, exit 0).
@@ -55,6 +60,16 @@ std::string sci(double value, int digits = 4) {
   return buffer;
 }
 
+// Files in a folder (0 when it does not exist).
+std::size_t count_entries(const std::filesystem::path& folder) {
+  std::size_t n = 0;
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator(folder, ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec))
+    ++n;
+  return n;
+}
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -89,6 +104,11 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
   const bool restart = deck.string("RUN_TYPE") == "RESTART_1";
   const std::filesystem::path restart_file = restart_path(options.run_dir, run_name);
   RunLog log(options.console_level);
+  std::string fault_error;
+  if (!des::io::configure_fault_injection(fault_error)) {
+    log.write(LogLevel::Error, fault_error);
+    return 1;
+  }
 
   if (!restart) {
     const std::vector<std::filesystem::path> previous = previous_outputs(options.run_dir, run_name);
@@ -109,6 +129,11 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
     for (RestartSection* section : stage->restart_sections()) sections.push_back(section);
   RunState state{deck.real("TIME"), initial_dt(deck), 0};
   if (restart) {
+    // A run killed while writing an output leaves <file>.tmp.<pid> (RUN_NAME_RES.h5.tmp.<pid>, an
+    // index, a snapshot); the file itself is the previous, complete one (written by rename only).
+    // Writers in other folders (VTU_DIR) remove their own.
+    des::io::remove_stale_temporaries(options.run_dir, run_name + "_");
+    des::io::remove_stale_temporaries(options.run_dir, run_name + ".");
     try {
       state = read_restart(restart_file, sections);
     } catch (const RestartError& e) {
@@ -215,10 +240,16 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
     bool wants_events_ = false;
   };
   Services services(modules, ctx, log);
+  const std::filesystem::path superseded = des::io::superseded_folder(options.run_dir, run_name);
+  const std::size_t superseded_before = count_entries(superseded);
   for (const auto& stage : stages) {
     stage->initialize(&ctx, services, restart);
     if (failed(std::string("initialising ") + stage->name())) return 1;
   }
+  if (const std::size_t moved = count_entries(superseded) - superseded_before; restart && moved > 0)
+    log.write(LogLevel::Warning, std::to_string(moved) + " output file(s) written after t = " + sci(state.time) +
+                                     " s by the run that stopped are kept in " + superseded.filename().string() +
+                                     "/ (this run writes those times again)");
   const SignalGuard signals;
   const std::optional<double> res_dt = deck.real_if_defined("RES_DT");
   double next_restart = res_dt ? state.time + *res_dt : std::numeric_limits<double>::infinity();

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "model/input/validation.h"
+#include "model/run/resource_limits.h"
 
 namespace tribofix::run {
 
@@ -19,6 +20,47 @@ std::string later_of(const input::Deck& deck, const std::string& a, const std::s
   if (wa.file != wb.file) return wa.file == "<command line>" ? a : b;
   return wa.line >= wb.line ? a : b;
 }
+// The value as a message can show it: control characters as \t, \n or \xNN (printed raw, they
+// would garble the terminal).
+std::string printable(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\t') out += "\\t";
+    else if (c == '\n') out += "\\n";
+    else if (u < 0x20 || u == 0x7f) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\x%02X", u);
+      out += buffer;
+    } else out += c;
+  }
+  return out;
+}
+
+// A folder keyword's value (VTU_DIR, VTP_DIR) that stays inside the run folder: a relative path
+// of names made of letters, digits, '_', '-' and '.', none of them '..'. Empty when fine, else
+// what is wrong.
+std::string unsafe_folder(const std::string& folder) {
+  if (folder.size() > 200) return "is longer than 200 characters";
+  if (!folder.empty() && folder.front() == '/') return "is an absolute path";
+  std::size_t start = 0;
+  while (start <= folder.size() && !folder.empty()) {
+    const std::size_t slash = folder.find('/', start);
+    const std::string part = folder.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    if (part == "..") return "climbs out of the run folder with '..'";
+    if (part.empty() && slash != std::string::npos) return "has an empty folder name ('//')";
+    for (char c : part) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f) return "holds a control character";
+      if (!(std::isalnum(u) || c == '_' || c == '-' || c == '.')) return std::string("holds the character '") + c + "'";
+    }
+    if (!part.empty() && part.front() == '-') return "has a folder name starting with '-'";
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  return {};
+}
+
 }  // namespace
 
 std::array<double, 3> gravity_vector(const input::Deck& deck) {
@@ -39,9 +81,21 @@ void validate_run_control(const input::Deck& deck, const std::string& file, inpu
     bool safe = !name.empty() && name.size() <= 60 && name.front() != '.' && name.front() != '-';
     for (char c : name) safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
     if (!safe)
-      error("RUN_NAME", "'" + name + "' cannot name output files; expected 1 to 60 letters, digits, '_', '-' "
+      error("RUN_NAME", "'" + printable(name) + "' cannot name output files; expected 1 to 60 letters, digits, '_', '-' "
                         "or '.', not starting with '.' or '-' (outputs are written in the run folder only)");
   }
+  // Every keyword that names a written file or folder stays inside the run folder (RUN_NAME above;
+  // VTK_FILEBASE in des/io/output_validation.cpp; USR_LIBRARY is only read).
+  for (const char* folder_keyword : {"VTU_DIR", "VTP_DIR"}) {
+    if (!deck.registry().find(folder_keyword) || !deck.defined(folder_keyword)) continue;
+    const std::string folder = deck.string(folder_keyword);
+    const std::string problem = unsafe_folder(folder);
+    if (!problem.empty())
+      error(folder_keyword, "'" + printable(folder) + "' " + problem + "; expected a folder inside the run folder: a relative "
+                            "path of names made of letters, digits, '_', '-' and '.', e.g. 'VTK' or 'out/vtk' "
+                            "(outputs are written in the run folder only)");
+  }
+  validate_resource_limits(deck, file, diagnostics);
   if (deck.defined("RUN_TYPE") && deck.string("RUN_TYPE") == "RESTART_2")
     error("RUN_TYPE", "RESTART_2 (a new run started from another run's restart) is not implemented yet; "
                       "use 'NEW' or 'RESTART_1'");
