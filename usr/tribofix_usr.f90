@@ -92,14 +92,35 @@ module tribofix_usr
     real(c_double) :: previous_max_overlap = 0
   end type tfx_contact_event
 
+  ! The user drag law (DRAG_TYPE = 'USER_DRAG', MFIX's DRAG_USR; see tribofix_usr.h): a plugin
+  ! exports it as
+  !   subroutine tfx_usr_drag(ctx, particle, phase, ep_g, mu_g, rho_g, vrel, d_p, rho_p, u_g, dga) &
+  !       bind(C, name="tfx_usr_drag")
+  !     type(c_ptr), value :: ctx
+  !     integer(c_size_t), value :: particle      ! 0-based index into the particle columns
+  !     integer(c_int64_t), value :: phase        ! 1-based solids phase
+  !     real(c_double), value :: ep_g, mu_g, rho_g, vrel, d_p, rho_p
+  !     real(c_double), intent(in) :: u_g(3)      ! gas velocity at the particle, m/s
+  !     real(c_double), intent(out) :: dga        ! MFIX lDgA = beta/eps_s, kg m^-3 s^-1
+  ! (the abstract interface tfx_drag_hook_fn below has this signature).
+
   ! The hook signature (tfx_hook_fn), e.g. for procedure(tfx_hook_fn), pointer :: p.
   abstract interface
     subroutine tfx_hook_fn(ctx) bind(C)
       import :: c_ptr
       type(c_ptr), value :: ctx
     end subroutine tfx_hook_fn
+    subroutine tfx_drag_hook_fn(ctx, particle, phase, ep_g, mu_g, rho_g, vrel, d_p, rho_p, u_g, dga) bind(C)
+      import :: c_ptr, c_size_t, c_int64_t, c_double
+      type(c_ptr), value :: ctx
+      integer(c_size_t), value :: particle
+      integer(c_int64_t), value :: phase
+      real(c_double), value :: ep_g, mu_g, rho_g, vrel, d_p, rho_p
+      real(c_double), intent(in) :: u_g(3)
+      real(c_double), intent(out) :: dga
+    end subroutine tfx_drag_hook_fn
   end interface
-  public :: tfx_hook_fn
+  public :: tfx_hook_fn, tfx_drag_hook_fn
 
   ! ---- the C API, one interface per function of tribofix_usr.h ----
   public :: tfx_time, tfx_dt, tfx_tstop, tfx_nstep, tfx_outer_iteration, tfx_gravity

@@ -160,6 +160,24 @@ typedef void (*tfx_contact_hook_fn)(tfx_context* ctx, const tfx_contact_event* e
  * and without a module that wants them, it does not). */
 void tfx_usr_contact_des(tfx_context* ctx, const tfx_contact_event* events, size_t count);
 
+/* ---- user drag law (DRAG_TYPE = 'USER_DRAG'; MFIX usr_drag.f, DRAG_USR) ----
+ * A case plugin supplies the gas-particle drag law by exporting tfx_usr_drag. It is called for
+ * every particle whenever the drag is evaluated (the gas side once per outer iteration, the
+ * particle side every DEM substep unless DES_EXPLICITLY_COUPLED), with the values at the
+ * particle: ep_g gas volume fraction (1), mu_g (Pa s), rho_g (kg/m3), vrel = |u_g - v_p| (m/s),
+ * d_p diameter (m), rho_p particle density (kg/m3), u_g the gas velocity at the particle (m/s),
+ * particle the index into the particle columns, phase the 1-based solids phase. It writes to
+ * *dga MFIX's lDgA = beta / eps_s in kg m^-3 s^-1: the drag force on the particle is
+ * dga * V_p * (u_g - v_p) (V_p the particle volume), its reaction goes to the gas. Wen & Yu, for
+ * example: dga = 3/4 C_d ep_g rho_g vrel ep_g^-2.65 / d_p. DRAG_TYPE = 'USER_DRAG' without a
+ * plugin exporting it stops the run before the first step; a non-finite *dga stops the run
+ * naming the particle. Optional: a plugin without it is fine for every other DRAG_TYPE. */
+typedef void (*tfx_drag_hook_fn)(tfx_context* ctx, size_t particle, int64_t phase, double ep_g, double mu_g,
+                                 double rho_g, double vrel, double d_p, double rho_p, const double u_g[3],
+                                 double* dga);
+void tfx_usr_drag(tfx_context* ctx, size_t particle, int64_t phase, double ep_g, double mu_g, double rho_g,
+                  double vrel, double d_p, double rho_p, const double u_g[3], double* dga);
+
 /* ---- run facts ---- */
 int tfx_restarted(const tfx_context* ctx); /* 1 when this run continues from a restart file */
 

@@ -58,6 +58,10 @@ void validate_coupling(const input::Deck& deck, const std::string& file, input::
   if (!law)
     error("DRAG_TYPE", "'" + drag + "' is an MFIX drag law TriboFIX does not implement for DEM; use 'SYAM_OBRIEN' "
                        "(MFIX default), 'GIDASPOW', 'GIDASPOW_BLEND', 'WEN_YU', 'BVK' or 'USER_DRAG'");
+  if (law == DragLaw::UserDrag && !deck.logical("CALL_USR"))
+    error("DRAG_TYPE", "'USER_DRAG' takes the drag law from the case plugin's tfx_usr_drag (MFIX usr_drag.f), but "
+                       "CALL_USR is not .TRUE.: set CALL_USR = .T. and define tfx_usr_drag in a usr_*.cpp / usr_*.f90 "
+                       "of the case folder (usr/tribofix_usr.h), or choose a built-in DRAG_TYPE");
   for (const char* c : {"DRAG_C1", "DRAG_D1"})
     if (given(c) && law && *law != DragLaw::SyamOBrien)
       warning(c, std::string("has no effect with DRAG_TYPE = '") + drag + "' (it calibrates SYAM_OBRIEN only)");

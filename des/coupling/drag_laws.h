@@ -15,6 +15,8 @@
 // coefficient for the gas side.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <optional>
 #include <string_view>
 
@@ -36,6 +38,8 @@ struct DragInputs {
   double d_mean = 0.0;   // BVK: mean (Sauter, 1/Σ(φ_m/φ)/d_m) diameter of the cell; <= 0 means d_p
   double rho_p = 0.0;    // particle density, kg/m^3 (USER_DRAG only)
   long phase = 1;        // solids phase, 1-based (USER_DRAG only)
+  std::size_t particle = 0;                // index into the particle columns (USER_DRAG only)
+  std::array<double, 3> u_g{0.0, 0.0, 0.0};  // gas velocity at the particle, m/s (USER_DRAG only)
 };
 
 // Building blocks (MFIX drag_gs.f / des_functions).
@@ -61,7 +65,8 @@ double drag_syam_obrien(const DragInputs& in, double c1 = 0.8, double d1 = 2.65)
 // DgA = 18 μ ε F(φ, Re)/d_p^2 · (1/y), y = d_p/d_mean, Re on d_mean, physics.md §7 F.
 double drag_bvk(const DragInputs& in);
 
-// USER_DRAG: the lead routes this to the usr drag hook. Returns DgA = β/ε_s, kg m^-3 s^-1.
+// USER_DRAG: model/run/cfd_dem_link routes this to the case plugin's tfx_usr_drag (MFIX
+// DRAG_USR). Returns DgA = β/ε_s, kg m^-3 s^-1.
 using UserDragFn = double (*)(const DragInputs& in, void* context);
 
 struct DragSettings {

@@ -78,6 +78,8 @@ void GasParticleCoupling::particle_forces(ParticleStore& particles, const GasFie
     in.d_p = 2.0 * r;
     in.rho_p = mass[p] / vp;
     in.phase = static_cast<long>(phase[p]);
+    in.particle = p;
+    in.u_g = {ug[0], ug[1], ug[2]};
     // d_mean left at d_p: MFIX des_drag_gp builds DPA from the particle's own diameter for every
     // phase, so its DEM BVK correction factor is 1 (y = 1) whenever Σ_m ε_s,m = ε_s.
     const double coeff = drag_coefficient(settings_.drag, in) * vp;  // F_gp = DgA V_p (drag_gp_des.f)

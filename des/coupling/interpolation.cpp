@@ -12,16 +12,6 @@ std::array<int, 3> Grid::ijk(std::size_t index) const {
   return {static_cast<int>(index % nx), static_cast<int>((index / nx) % ny), static_cast<int>(index / (nx * ny))};
 }
 
-std::array<int, 3> Grid::cell_of(double x, double y, double z) const {
-  const double p[3] = {x, y, z};
-  std::array<int, 3> c{};
-  for (int d = 0; d < 3; ++d) {
-    const double f = std::floor((p[d] - lo[d]) / dx[d]);
-    c[d] = f < 0.0 ? 0 : (f >= cells[d] ? cells[d] - 1 : static_cast<int>(f));
-  }
-  return c;
-}
-
 StencilUse stencil_use(const InterpolationSettings& s) {
   StencilUse u;
   switch (s.scheme) {

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -50,7 +51,16 @@ struct Grid {
     return {lo[0] + (i + 0.5) * dx[0], lo[1] + (j + 0.5) * dx[1], lo[2] + (k + 0.5) * dx[2]};
   }
   // The cell holding point (x, y, z), clamped into the grid (MFIX PIJK).
-  std::array<int, 3> cell_of(double x, double y, double z) const;
+  // Inline: called for every particle every DEM substep (the binning).
+  std::array<int, 3> cell_of(double x, double y, double z) const {
+    const double p[3] = {x, y, z};
+    std::array<int, 3> c{};
+    for (std::size_t d = 0; d < 3; ++d) {
+      const double f = std::floor((p[d] - lo[d]) / dx[d]);
+      c[d] = f < 0.0 ? 0 : (f >= cells[d] ? cells[d] - 1 : static_cast<int>(f));
+    }
+    return c;
+  }
 };
 
 enum class InterpScheme { None, Garg2012, SquareDpvm };

@@ -41,6 +41,12 @@ std::map<int, std::string> mentioned_regions(const input::Deck& deck) {
   return regions;
 }
 
+// A gas phase exists (fluid::gas_requested, not reachable from des/): RO_G0 non-zero, or MW_AVG.
+bool gas_phase(const input::Deck& deck) {
+  if (deck.defined("RO_G0")) return deck.real("RO_G0") != 0.0;
+  return deck.defined("MW_AVG");
+}
+
 const char* kind_text(const std::string& data) {
   if (data == "C") return "cell fields (.vtu)";
   if (data == "G") return "STL geometry";
@@ -74,20 +80,30 @@ void validate_particle_output(const input::Deck& deck, const std::string& file, 
     std::map<std::string, int> bases;
     for (const auto& [l, first] : regions) {
       const std::string data = deck.string("VTK_DATA", l);
-      if (data != "P") {
+      const bool cells = data == "C";  // the gas cells (.vtu, model/fluid/gas_vtk.h)
+      if (cells && !gas_phase(deck)) {
+        const bool given = deck.find("VTK_DATA", l) != nullptr;
+        error(given ? "VTK_DATA" : first, Index(l),
+              "VTK region " + std::to_string(l) + " has VTK_DATA(" + std::to_string(l) + ") = 'C'" +
+                  (given ? "" : " (the default)") + ", the gas cell fields, but this run has no gas phase (RO_G0 = 0): "
+                  "set VTK_DATA(" + std::to_string(l) + ") = 'P' for particles or remove the region");
+        continue;
+      }
+      if (data != "P" && !cells) {
         const bool given = deck.find("VTK_DATA", l) != nullptr;
         error(given ? "VTK_DATA" : first, Index(l),
               "VTK region " + std::to_string(l) + " has VTK_DATA" + "(" + std::to_string(l) + ") = '" + data + "'" +
                   (given ? "" : " (the default)") + ", " + kind_text(data) +
-                  ", which TriboFIX does not write yet; only particle regions (VTK_DATA = 'P', .vtp) are "
-                  "written: set VTK_DATA(" + std::to_string(l) + ") = 'P' or remove the region");
+                  ", which TriboFIX does not write yet; only particle (VTK_DATA = 'P', .vtp) and gas cell "
+                  "(VTK_DATA = 'C', .vtu) regions are written: set VTK_DATA(" + std::to_string(l) +
+                  ") = 'P' or 'C', or remove the region");
         continue;
       }
       if (!deck.defined("VTK_DT", l))
-        error("VTK_DATA", Index(l), "particle VTK region " + std::to_string(l) + " has no interval: give " +
+        error("VTK_DATA", Index(l), std::string(cells ? "cell" : "particle") + " VTK region " + std::to_string(l) + " has no interval: give " +
                                         element("VTK_DT", l) + ", e.g. " + element("VTK_DT", l) + " = 0.01");
       if (!deck.defined("VTK_FILEBASE", l)) {
-        error("VTK_DATA", Index(l), "particle VTK region " + std::to_string(l) + " has no file name: give " +
+        error("VTK_DATA", Index(l), std::string(cells ? "cell" : "particle") + " VTK region " + std::to_string(l) + " has no file name: give " +
                                         element("VTK_FILEBASE", l) + ", e.g. " + element("VTK_FILEBASE", l) +
                                         " = 'PARTICLES'");
       } else {

@@ -139,7 +139,48 @@ std::vector<SnapshotDataset> snapshot_layout(const ParticleStore& store) {
 
 std::optional<double> snapshot_interval(const input::Deck& deck) { return deck.real_if_defined("PART_SNAPSHOT_DT"); }
 
+namespace {
+
+// The gas (or any GridSnapshot) grid of a record: a 3DRectMesh with cell attributes.
+std::string xdmf_rect_grid(const SnapshotRecord& record) {
+  const std::array<std::size_t, 3>& n = record.grid_cells;
+  const std::string cells = std::to_string(n[2]) + " " + std::to_string(n[1]) + " " + std::to_string(n[0]);
+  const std::string nodes = std::to_string(n[2] + 1) + " " + std::to_string(n[1] + 1) + " " + std::to_string(n[0] + 1);
+  const std::string file = xml_escape(record.file);
+  const std::string group = xml_escape(record.grid_group);
+  std::string out = "        <Grid Name=\"" + group + "\" GridType=\"Uniform\">\n"
+                    "          <Topology TopologyType=\"3DRectMesh\" Dimensions=\"" + nodes + "\"/>\n"
+                    "          <Geometry GeometryType=\"VXVYVZ\">\n";
+  const char* axes[3] = {"x", "y", "z"};
+  for (std::size_t a = 0; a < 3; ++a)
+    out += "            <DataItem Dimensions=\"" + std::to_string(n[a] + 1) +
+           "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + file + ":/" + group + "/" + axes[a] +
+           "</DataItem>\n";
+  out += "          </Geometry>\n";
+  for (const std::string& field : record.grid_fields)
+    out += "          <Attribute Name=\"" + xml_escape(field) + "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+           "            <DataItem Dimensions=\"" + cells + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" +
+           file + ":/" + group + "/" + xml_escape(field) + "</DataItem>\n          </Attribute>\n";
+  return out + "        </Grid>\n";
+}
+
+std::string xdmf_particle_grid(const SnapshotRecord& record);
+
+}  // namespace
+
 std::string xdmf_grid(const SnapshotRecord& record) {
+  if (record.grid_group.empty()) return xdmf_particle_grid(record);
+  // Both phases at one time: a spatial collection of the particle grid and the gas grid.
+  char name[64];
+  std::snprintf(name, sizeof name, "snapshot_%06zu", record.number);
+  return "      <Grid Name=\"" + std::string(name) + "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n" +
+         "        <Time Value=\"" + format_real(record.time) + "\"/>\n" + xdmf_particle_grid(record) +
+         xdmf_rect_grid(record) + "      </Grid>\n";
+}
+
+namespace {
+
+std::string xdmf_particle_grid(const SnapshotRecord& record) {
   char name[64];
   std::snprintf(name, sizeof name, "particles_%06zu", record.number);
   std::string out = "      <Grid Name=\"" + std::string(name) + "\" GridType=\"";
@@ -169,6 +210,8 @@ std::string xdmf_grid(const SnapshotRecord& record) {
   return out + "      </Grid>\n";
 }
 
+}  // namespace
+
 SnapshotRecord read_snapshot_record(const std::filesystem::path& file) {
   SnapshotRecord record;
   record.file = file.filename().string();
@@ -187,6 +230,15 @@ SnapshotRecord read_snapshot_record(const std::filesystem::path& file) {
       h5::Handle dataset(H5Dopen2(root, name.c_str(), H5P_DEFAULT), H5Dclose);
       d.columns = split_lines(h5::read_string_attribute(dataset.get(), "columns"));
       record.datasets.push_back(std::move(d));
+    }
+    if (H5Lexists(root, "gas", H5P_DEFAULT) > 0) {
+      h5::Handle group = h5::open_group(root, "gas");
+      record.grid_group = "gas";
+      for (std::size_t a = 0; a < 3; ++a) {
+        const h5::DatasetShape shape = h5::dataset_shape(group.get(), std::string(1, "xyz"[a]));
+        record.grid_cells[a] = shape.dims.empty() ? 0 : static_cast<std::size_t>(shape.dims[0]) - 1;
+      }
+      record.grid_fields = split_lines(h5::read_string_attribute(group.get(), "fields"));
     }
   } catch (const h5::Error& e) {
     throw std::runtime_error(file.string() + ": not a readable particle snapshot: " + e.what());
@@ -230,7 +282,11 @@ void SnapshotWriter::start(double time, double dt, bool restart) {
     for (const auto& [number, path] : found) {
       SnapshotRecord record = read_snapshot_record(path);
       record.number = number;
-      if (record.time > limit) continue;
+      if (record.time > limit) {
+        // Written after the restart by the run that stopped; the continued run reuses its number.
+        set_aside(path, superseded_folder(run_dir_, run_name_));
+        continue;
+      }
       entries_.push_back(xdmf_grid(record));
       records_.push_back(std::move(record));
       next_number_ = number + 1;
@@ -246,6 +302,33 @@ bool SnapshotWriter::maybe_write(const ParticleStore& store, double time, double
   clock_.done(time, dt);
   return true;
 }
+
+namespace {
+
+void write_grid(hid_t root, const GridSnapshot& grid, SnapshotRecord& record) {
+  h5::Handle group = h5::create_group(root, grid.group);
+  std::size_t cells = 1;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::vector<double>& nodes = grid.nodes[a];
+    if (nodes.size() < 2) throw h5::Error("grid " + grid.group + " has fewer than 2 nodes along an axis");
+    const hsize_t dims[1] = {nodes.size()};
+    h5::write_dataset(group.get(), std::string(1, "xyz"[a]), H5T_NATIVE_DOUBLE, nodes.data(), dims);
+    record.grid_cells[a] = nodes.size() - 1;
+    cells *= nodes.size() - 1;
+  }
+  std::vector<std::string> names;
+  for (const auto& [name, values] : grid.fields) {
+    if (values.size() != cells) throw h5::Error("grid field " + name + " does not have one value per cell");
+    const hsize_t dims[3] = {record.grid_cells[2], record.grid_cells[1], record.grid_cells[0]};
+    h5::write_dataset(group.get(), name, H5T_NATIVE_DOUBLE, values.data(), dims);
+    names.push_back(name);
+  }
+  h5::write_attribute(group.get(), "fields", join_lines(names));
+  record.grid_group = grid.group;
+  record.grid_fields = std::move(names);
+}
+
+}  // namespace
 
 std::filesystem::path SnapshotWriter::write(const ParticleStore& store, double time, long nstep) {
   const std::vector<Planned> planned = plan(store);
@@ -296,6 +379,8 @@ std::filesystem::path SnapshotWriter::write(const ParticleStore& store, double t
       for (std::size_t i = 0; i < n; ++i) vertices[i] = static_cast<std::int64_t>(i);
       const hsize_t dims[1] = {n};
       h5::write_dataset(xdmf.get(), kVertices, H5T_NATIVE_INT64, vertices.data(), dims);
+      if (grid_source_)
+        if (const std::optional<GridSnapshot> grid = grid_source_()) write_grid(root, *grid, record);
       if (H5Fflush(root, H5F_SCOPE_GLOBAL) < 0) throw h5::Error("cannot flush");
     }
     commit_file(temporary, target);

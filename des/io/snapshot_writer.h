@@ -8,6 +8,7 @@
 //   <column>    (count) float64 for every other real column (fixed or runtime), int64 for id, phase
 //   xdmf/vertices  (count) int64 0..count-1, the Polyvertex connectivity
 //   every dataset has an attribute "columns" naming the store columns it holds.
+//   /gas        in CFD-DEM runs (GridSnapshot): the gas fields at the snapshot's time.
 // RUN_NAME_particles.xmf: XDMF 2 with one temporal collection listing every snapshot as a
 // Polyvertex grid: Geometry XYZ from /position, vectors as Vector attributes, the rest as Scalar
 // attributes. ParaView 5.11 opens it with its "XDMF Reader" and both "Xdmf3 Reader" variants.
@@ -15,7 +16,10 @@
 // after each one, so a crash never leaves either half-written.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <functional>
+#include <utility>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -35,6 +39,18 @@ struct SnapshotDataset {
   bool integer = false;
 };
 
+// Cell-centred fields of a rectilinear grid written into each particle snapshot as the group
+// /<group> (CFD-DEM: /gas with EP_G, P_G, U_G, V_G, W_G, F_GS), so that one file and one XDMF
+// entry hold both phases. Datasets: x, y, z node coordinates, each field (KMAX, JMAX, IMAX),
+// i fastest; the XDMF entry of the snapshot becomes a spatial collection of the particles'
+// Polyvertex grid and a 3DRectMesh with cell attributes.
+struct GridSnapshot {
+  std::string group = "gas";
+  std::array<std::vector<double>, 3> nodes;                          // node coordinates, m
+  std::vector<std::pair<std::string, std::vector<double>>> fields;  // name, cell values
+};
+using GridSource = std::function<std::optional<GridSnapshot>()>;
+
 struct SnapshotRecord {
   std::size_t number = 0;
   double time = 0.0;
@@ -42,6 +58,10 @@ struct SnapshotRecord {
   std::size_t count = 0;
   std::string file;                  // file name, in the run folder
   std::vector<SnapshotDataset> datasets;
+  // The grid group (GridSnapshot); empty group: none.
+  std::string grid_group;
+  std::array<std::size_t, 3> grid_cells{0, 0, 0};
+  std::vector<std::string> grid_fields;
 };
 
 // How the store's columns map onto snapshot datasets (throws std::runtime_error when two
@@ -59,13 +79,17 @@ class SnapshotWriter {
   // Before the first output. A new run refuses (std::runtime_error) when snapshots or the index
   // of this run name exist. A continued run (RESTART_1, time = the restart's time) takes the
   // snapshots up to time back into the index; later ones (written after that restart by a run
-  // that then stopped) leave the index and are overwritten when the run reaches them again.
+  // that then stopped) leave the index and move to superseded_folder(run_dir, run_name), so the
+  // continued run writes those numbers anew without overwriting them.
   void start(double time, double dt, bool restart);
 
   // Writes a snapshot when the interval says so; true when it wrote.
   bool maybe_write(const ParticleStore& store, double time, double dt, long nstep);
   // Writes a snapshot now and rewrites the index; returns the snapshot's path.
   std::filesystem::path write(const ParticleStore& store, double time, long nstep);
+
+  // A grid written with every snapshot from now on (CFD-DEM: the gas fields at that time).
+  void set_grid_source(GridSource source) { grid_source_ = std::move(source); }
 
   const std::vector<SnapshotRecord>& snapshots() const { return records_; }
   std::filesystem::path index_path() const;
@@ -83,6 +107,7 @@ class SnapshotWriter {
   std::vector<std::string> entries_;  // XDMF text of each record
   std::size_t next_number_ = 0;
   std::vector<double> scratch_;
+  GridSource grid_source_;
 };
 
 // The XDMF <Grid> of one snapshot (exposed for tests).

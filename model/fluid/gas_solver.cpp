@@ -58,11 +58,6 @@ GasSolver::GasSolver(grid::CartesianGrid grid, GasBoundaries boundaries, GasSett
   pressure_solver_ = std::make_unique<KrylovSolver>(settings_.pressure, cells, sundials_);
 }
 
-double GasSolver::cell_value(const std::vector<double>& field, grid::CellIndex c) const {
-  for (int a = 0; a < 3; ++a) c[a] = std::clamp(c[a], 0, grid_.cells(a) - 1);
-  return field[grid_.cell(c)];
-}
-
 void GasSolver::update_density() {
   if (!settings_.ideal_gas) {
     std::fill(rho_.begin(), rho_.end(), settings_.density);

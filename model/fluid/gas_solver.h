@@ -20,6 +20,7 @@
 // Index conventions: cells and faces as in grid::CartesianGrid (i fastest).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <memory>
@@ -127,7 +128,11 @@ class GasSolver {
   void update_mass_fluxes();
   double face_mass_density(int axis, const grid::CellIndex& f) const;
   void update_density();
-  double cell_value(const std::vector<double>& field, grid::CellIndex c) const;
+  // field at cell c clamped into the grid (inline: the momentum assembly calls it ~20 times a row).
+  double cell_value(const std::vector<double>& field, grid::CellIndex c) const {
+    for (int a = 0; a < 3; ++a) c[a] = std::clamp(c[a], 0, grid_.cells(a) - 1);
+    return field[grid_.cell(c)];
+  }
   OuterStatus solve_momentum(int axis);
   void solve_pressure_correction();
   void assemble_momentum(int axis);

@@ -8,6 +8,28 @@
 #include <sunlinsol/sunlinsol_spgmr.h>
 
 namespace tribofix::fluid {
+namespace {
+
+// The Krylov solvers' inner products with four partial sums: SUNDIALS' serial N_VDotProd is one
+// dependent chain of additions (latency-bound, it took 16-22 % of a gas step by perf, more than the
+// matrix products). Results differ from it by round-off only.
+realtype dot_product(N_Vector x, N_Vector y) {
+  const sunindextype n = N_VGetLength_Serial(x);
+  const realtype* a = N_VGetArrayPointer(x);
+  const realtype* b = N_VGetArrayPointer(y);
+  realtype s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  sunindextype i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+}  // namespace
 
 const char* linear_method_name(LinearMethod method) {
   switch (method) {
@@ -31,6 +53,9 @@ KrylovSolver::KrylovSolver(const LinearSettings& settings, std::size_t size, con
   x_ = N_VNew_Serial(length, context.get());
   b_ = N_VNew_Serial(length, context.get());
   if (!x_ || !b_) throw std::runtime_error("N_VNew_Serial failed");
+  // Before the solver clones x_ for its work vectors (clones copy the operation table).
+  x_->ops->nvdotprod = &dot_product;
+  b_->ops->nvdotprod = &dot_product;
   const int pretype = settings_.preconditioner == Preconditioner::None ? SUN_PREC_NONE : SUN_PREC_RIGHT;
   const int maxl = std::max(1, settings_.max_iterations);
   switch (settings_.method) {

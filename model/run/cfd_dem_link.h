@@ -15,11 +15,25 @@
 #include <vector>
 
 #include "des/coupling/gas_forces.h"
+#include "des/io/snapshot_writer.h"
 #include "des/particle_store.h"
 #include "model/fluid/gas_solver.h"
 #include "model/input/deck.h"
+#include "usr/tribofix_usr.h"
 
 namespace tribofix::run {
+
+// Wall time spent in the coupling, cumulative seconds (steady_clock around each call, never per
+// particle or cell): the bench (bench/cfd_dem_split) and RUN_NAME_timing.csv read it.
+struct CouplingTimes {
+  double volume_fraction = 0.0;  // binning, weights, eps_s / eps_g (before the gas step, each substep)
+  double gas_exchange = 0.0;     // drag law per particle + deposition of F_gp, F_gp v_p (gas side)
+  double particle_forces = 0.0;  // interpolation to the particles + drag law + force (DEM side)
+  double gas_fields = 0.0;       // cell-centred u_g, grad p, rho, mu after the gas step
+  // Of these, the part inside the DEM substeps (particle_forces + the substeps' volume_fraction).
+  double in_dem = 0.0;
+  double total() const { return volume_fraction + gas_exchange + particle_forces + gas_fields; }
+};
 
 class CfdDemLink {
  public:
@@ -29,6 +43,10 @@ class CfdDemLink {
   // particles' volume fraction replaces IC_EP_G before the first step (as MFIX's DEM does), so
   // the first step's old time level holds the gas the particles leave room for.
   void attach_gas(fluid::GasSolver* solver, bool restarted);
+  // DRAG_TYPE = 'USER_DRAG': the case plugin's tfx_usr_drag (usr/tribofix_usr.h), called with
+  // ctx. Call before attach_gas. False when the deck asks for USER_DRAG and hook is null (the
+  // run must stop: why() says so).
+  bool set_user_drag(tfx_drag_hook_fn hook, tfx_context* ctx);
   void attach_particles(des::ParticleStore* particles);
   bool ready() const { return solver_ && particles_ && coupling_; }
 
@@ -42,13 +60,27 @@ class CfdDemLink {
   void add_particle_forces();
   void end_substep();
 
+  // The gas fields for the particle snapshots (des::io::SnapshotWriter::set_grid_source): EP_G,
+  // P_G, U_G, V_G, W_G at the cell centres and F_GS (the drag coefficient of the last exchange,
+  // kg m^-3 s^-1), the solver's values at the snapshot's time; nullopt before the gas exists.
+  des::io::GridSource gas_snapshot_source();
+
   const std::string& why() const { return why_; }
+  const CouplingTimes& times() const { return times_; }
   const des::coupling::GasParticleCoupling& coupling() const { return *coupling_; }
 
  private:
   des::coupling::GasFields fields() const;
 
+  // What the USER_DRAG adapter passes on to the plugin.
+  struct UserDrag {
+    tfx_drag_hook_fn hook = nullptr;
+    tfx_context* ctx = nullptr;
+  };
+  static double call_user_drag(const des::coupling::DragInputs& in, void* context);
+
   des::coupling::CouplingSettings settings_;
+  UserDrag user_drag_;
   fluid::GasSolver* solver_ = nullptr;
   des::ParticleStore* particles_ = nullptr;
   std::unique_ptr<des::coupling::GasParticleCoupling> coupling_;
@@ -58,6 +90,7 @@ class CfdDemLink {
   bool have_fields_ = false;
   bool initial_fraction_pending_ = false;  // new run: eps_g from the particles before step 1
   std::string why_;
+  CouplingTimes times_;
 };
 
 }  // namespace tribofix::run

@@ -1,5 +1,6 @@
 #include "model/run/gas_step.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -9,6 +10,7 @@
 #include "model/fluid/gas_initial_conditions.h"
 #include "model/fluid/gas_setup.h"
 #include "model/fluid/gas_snapshot.h"
+#include "model/fluid/gas_vtk.h"
 #include "model/fluid/time_step_control.h"
 #include "model/run/usr_context.h"
 
@@ -166,6 +168,10 @@ class GasStep final : public StepStage {
       return;
     }
     section_.attach(solver_.get(), &control_, snapshots_.get());
+    if (link_ && !link_->set_user_drag(ctx->user_drag, ctx)) {
+      tfx_fail(ctx, link_->why().c_str());
+      return;
+    }
     if (link_) link_->attach_gas(solver_.get(), restarted);
     const fluid::GasSettings& s = solver_->settings();
     const grid::CartesianGrid& g = solver_->grid();
@@ -179,13 +185,27 @@ class GasStep final : public StepStage {
                   fluid::linear_method_name(s.pressure.method), s.max_iterations, s.tolerance, s.dt_factor);
     services.log(2, line);
     flow_axis_ = main_flow_axis();
-    monitor_ = std::make_unique<des::io::MonitorCsv>(run_dir_ / (ctx->run_name + "_gas_monitor.csv"));
+    monitor_ = std::make_unique<des::io::MonitorCsv>(run_dir_ / (ctx->run_name + "_gas_monitor.csv"),
+                                                     des::io::superseded_folder(run_dir_, ctx->run_name));
     for (const char* column : {"dt", "outer_iterations", "resid_mass", "resid_u", "resid_v", "resid_w",
                                "inflow_kg_s", "outflow_kg_s", "pressure_drop_pa", "pressure_drop_faces_pa"})
       monitor_->add_column(column);
+    // Wall time per stage, cumulative (bench/cfd_dem_split reads it): steady_clock around the
+    // stages' calls, never per cell or particle.
+    timing_ = std::make_unique<des::io::MonitorCsv>(run_dir_ / (ctx->run_name + "_timing.csv"),
+                                                    des::io::superseded_folder(run_dir_, ctx->run_name));
+    for (const char* column : {"wall_fluid_s", "wall_coupling_volume_fraction_s", "wall_coupling_gas_exchange_s",
+                               "wall_coupling_particle_forces_s", "wall_coupling_gas_fields_s", "wall_dem_s",
+                               "wall_gas_output_s", "wall_other_s", "fluid_steps", "outer_iterations_total"})
+      timing_->add_column(column);
     try {
+      timing_->start(restarted, ctx->time);
       monitor_->start(restarted, ctx->time);
+      vtk_ = std::make_unique<fluid::GasVtkOutput>(fluid::gas_vtk_regions_from_deck(deck_), run_dir_,
+                                                    des::io::superseded_folder(run_dir_, ctx->run_name));
+      vtk_->start(ctx->time, ctx->dt, restarted);
       if (!restarted) {
+        vtk_->maybe_write(*solver_, ctx->time, ctx->dt);
         snapshots_->maybe_write(*solver_, ctx->time, true);
         write_monitor(ctx->time, ctx->dt);
       }
@@ -195,6 +215,25 @@ class GasStep final : public StepStage {
   }
 
   IterationResult iterate(tfx_context* ctx) override {
+    const Clock::time_point started = Clock::now();
+    const CouplingTimes before = link_ ? link_->times() : CouplingTimes{};
+    if (have_end_) {  // the DEM stage's end_step, the restart and the log since the last step
+      other_s_ += seconds(end_step_done_, started);
+      have_end_ = false;
+    }
+    const IterationResult result = iterate_timed(ctx);
+    const Clock::time_point done = Clock::now();
+    const CouplingTimes after = link_ ? link_->times() : CouplingTimes{};
+    fluid_s_ += seconds(started, done) - (after.total() - before.total());
+    outer_total_ += 1.0;
+    if (result == IterationResult::Converged) {
+      converged_at_ = done;
+      have_converged_ = true;
+    }
+    return result;
+  }
+
+  IterationResult iterate_timed(tfx_context* ctx) {
     if (!in_step_) {
       // CFD-DEM: the particles' volume fraction and drag for this step (mfix.md §5.5).
       if (link_ && !link_->before_gas_step()) {
@@ -244,6 +283,11 @@ class GasStep final : public StepStage {
   }
 
   void end_step(tfx_context* ctx) override {
+    const Clock::time_point started = Clock::now();
+    if (have_converged_) {  // the non-iterating stages ran in between: the DEM substeps
+      dem_s_ += seconds(converged_at_, started);
+      have_converged_ = false;
+    }
     solver_->accept_step();
     const double step_dt = step_dt_of(ctx);
     const fluid::OuterIterationReport& r = solver_->last_report();
@@ -255,7 +299,14 @@ class GasStep final : public StepStage {
     last_iterations_ = iterations_;
     try {
       snapshots_->maybe_write(*solver_, ctx->time);
+      vtk_->maybe_write(*solver_, ctx->time, step_dt);
       write_monitor(ctx->time, step_dt);
+    } catch (const std::exception& e) {
+      tfx_fail(ctx, e.what());
+    }
+    ++fluid_steps_;
+    try {
+      write_timing(ctx->time, started);
     } catch (const std::exception& e) {
       tfx_fail(ctx, e.what());
     }
@@ -280,6 +331,30 @@ class GasStep final : public StepStage {
     for (int a = 0; a < 3; ++a)
       if (std::fabs(g[static_cast<std::size_t>(a)]) > std::fabs(g[static_cast<std::size_t>(axis)])) axis = a;
     return axis;
+  }
+
+  using Clock = std::chrono::steady_clock;
+  static double seconds(Clock::time_point from, Clock::time_point to) {
+    return std::chrono::duration<double>(to - from).count();
+  }
+
+  void write_timing(double time, Clock::time_point end_step_started) {
+    const CouplingTimes t = link_ ? link_->times() : CouplingTimes{};
+    timing_->set("wall_fluid_s", fluid_s_);
+    timing_->set("wall_coupling_volume_fraction_s", t.volume_fraction);
+    timing_->set("wall_coupling_gas_exchange_s", t.gas_exchange);
+    timing_->set("wall_coupling_particle_forces_s", t.particle_forces);
+    timing_->set("wall_coupling_gas_fields_s", t.gas_fields);
+    timing_->set("wall_dem_s", dem_s_ - t.in_dem);  // the DEM stage without the coupling inside its substeps
+    const Clock::time_point now = Clock::now();
+    gas_output_s_ += seconds(end_step_started, now);
+    timing_->set("wall_gas_output_s", gas_output_s_);
+    timing_->set("wall_other_s", other_s_);
+    timing_->set("fluid_steps", static_cast<double>(fluid_steps_));
+    timing_->set("outer_iterations_total", outer_total_);
+    timing_->write_row(time);
+    end_step_done_ = Clock::now();
+    have_end_ = true;
   }
 
   void write_monitor(double time, double dt) {
@@ -317,11 +392,18 @@ class GasStep final : public StepStage {
   fluid::TimeStepControl control_;
   std::unique_ptr<fluid::GasSnapshots> snapshots_;
   std::unique_ptr<des::io::MonitorCsv> monitor_;
+  std::unique_ptr<fluid::GasVtkOutput> vtk_;
   GasRestartSection section_;
   bool in_step_ = false;
   int iterations_ = 0;
   int last_iterations_ = 0;
   int flow_axis_ = 1;
+  // Wall-time accounting (write_timing).
+  std::unique_ptr<des::io::MonitorCsv> timing_;
+  Clock::time_point converged_at_{}, end_step_done_{};
+  bool have_converged_ = false, have_end_ = false;
+  double fluid_s_ = 0.0, dem_s_ = 0.0, gas_output_s_ = 0.0, other_s_ = 0.0, outer_total_ = 0.0;
+  long fluid_steps_ = 0;
 };
 
 }  // namespace

@@ -3,8 +3,10 @@
 // rejects the step and redoes it with DT * DT_FAC (the stage lowers ctx->dt; the run loop keeps
 // the lowered DT), below DT_MIN it stops the run; after a converged step DT may grow (MFIX's
 // ADJUSTDT, fluid::TimeStepControl). Outputs: a log line per step (outer iterations, residuals),
-// RUN_NAME_gas_monitor.csv, the gas snapshots (fluid::GasSnapshots) and the group /gas of the
-// restart file.
+// RUN_NAME_gas_monitor.csv, the gas snapshots (fluid::GasSnapshots), the VTK cell regions
+// (fluid::GasVtkOutput), the group /gas of the restart file, and RUN_NAME_timing.csv: cumulative
+// wall seconds of the fluid, the DEM stage and the coupling parts per fluid step (counted from the
+// start of this process: a continued run starts them at 0), read by bench/cfd_dem_split.
 #pragma once
 
 #include <filesystem>

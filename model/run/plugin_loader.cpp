@@ -96,9 +96,12 @@ Plugin Plugin::load(const std::filesystem::path& library) {
   }
   hooks.contact_des = symbol_as<tfx_contact_hook_fn>(handle.get(), "tfx_usr_contact_des");
   any = any || hooks.contact_des != nullptr;
+  hooks.drag = symbol_as<tfx_drag_hook_fn>(handle.get(), "tfx_usr_drag");
+  any = any || hooks.drag != nullptr;
   if (!any) {
     throw PluginError("usr library " + path.string() +
-                      " exports none of the hooks tfx_usr0..tfx_usr3, tfx_usr0_des..tfx_usr3_des, tfx_usr_contact_des "
+                      " exports none of the hooks tfx_usr0..tfx_usr3, tfx_usr0_des..tfx_usr3_des, tfx_usr_contact_des, "
+                      "tfx_usr_drag "
                       "(C++ hooks must be declared extern \"C\"; Fortran hooks need "
                       "bind(C, name=\"tfx_usr1\") and the like)");
   }
@@ -111,6 +114,7 @@ std::vector<std::string> Plugin::hook_names() const {
     if (hooks_.*slot.member != nullptr) names.emplace_back(slot.mfix_name);
   }
   if (hooks_.contact_des) names.emplace_back("usr_contact_des");
+  if (hooks_.drag) names.emplace_back("usr_drag");
   return names;
 }
 

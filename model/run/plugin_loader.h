@@ -28,6 +28,7 @@ class PluginError : public std::runtime_error {
 struct PluginHooks {
   tfx_hook_fn usr0{}, usr1{}, usr2{}, usr3{}, usr0_des{}, usr1_des{}, usr2_des{}, usr3_des{};
   tfx_contact_hook_fn contact_des{};  // tfx_usr_contact_des: the DEM's contact events
+  tfx_drag_hook_fn drag{};            // tfx_usr_drag: DRAG_TYPE = 'USER_DRAG' (MFIX usr_drag.f)
 };
 
 class Plugin {

@@ -53,6 +53,10 @@ struct tfx_context {
   std::map<std::string, double, std::less<>> monitor_values;  // last value set
   bool monitor_started = false;
 
+  // The case plugin's tfx_usr_drag (DRAG_TYPE = 'USER_DRAG'), set when the plugin is loaded;
+  // the CFD-DEM link takes it at the gas stage's start.
+  tfx_drag_hook_fn user_drag = nullptr;
+
   bool failed = false;  // a hook called tfx_fail
   std::string failure;
   bool stop_requested = false;

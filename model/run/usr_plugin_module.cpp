@@ -5,6 +5,7 @@
 
 #include "model/run/plugin_builder.h"
 #include "model/run/plugin_loader.h"
+#include "model/run/usr_context.h"
 
 namespace tribofix::run {
 namespace {
@@ -58,6 +59,7 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
     for (const std::string& name : plugin.hook_names()) hooks += " " + name;
     const std::string message = "user hooks loaded from " + library.string() + ":" + (hooks.empty() ? " none" : hooks);
     tfx_log(ctx, 2, message.c_str());
+    ctx->user_drag = plugin.hooks().drag;  // the library stays loaded as long as the module lives
     return std::make_unique<UsrPluginModule>(std::move(plugin));
   } catch (const std::exception& e) {
     tfx_fail(ctx, e.what());
