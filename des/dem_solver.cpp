@@ -27,7 +27,7 @@ DemSolver::DemSolver(ParticleStore particles, Domain domain, contact::ContactTab
       table_(std::move(table)),
       settings_(settings),
       neighbors_(NeighborList::Settings{settings.skin, settings.neighbor_interval, settings.sort_interval}) {
-  spring_payload_ = neighbors_.add_pair_payload(3);
+  spring_payload_ = neighbors_.add_pair_payload(3, NeighborList::Orientation::Antisymmetric);
   state_payload_ = neighbors_.add_pair_payload(2);
   // One model for every phase pair (the deck has one DES_COLL_MODEL) lets the sweep inline it.
   const int phases = table_.phases();
@@ -317,7 +317,7 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after
         update->apply_and_clear(b0, b1);
       else
         update->apply(b0, b1);
-      block_ok_ = inside_and_finite(b0, b1) && block_ok_;
+      block_ok_ = inside_and_finite(b0, b1, dt) && block_ok_;
       if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b0, b1);
     }
   }
@@ -467,32 +467,38 @@ void DemSolver::compute_forces(double dt, bool deliver_events) {
   wall_forces(0, n, dt, deliver_events);
 }
 
-// True when every particle of [begin, end) is inside the box with a finite position and velocity:
-// branch-free, so that it vectorises; check_particles() does the detailed work when it is false.
-bool DemSolver::inside_and_finite(std::size_t begin, std::size_t end) const {
+// True when every particle of [begin, end) is inside the box with a finite position and velocity
+// and moved at most substep_move_limit of its radius in the substep h: branch-free, so that it
+// vectorises; check_particles() does the detailed work when it is false.
+bool DemSolver::inside_and_finite(std::size_t begin, std::size_t end, double h) const {
   const ParticleStore& s = particles_;
   const double *x = s.real(Real::X), *y = s.real(Real::Y), *z = s.real(Real::Z);
-  const double *vx = s.real(Real::VX), *vy = s.real(Real::VY), *vz = s.real(Real::VZ);
+  const double *vx = s.real(Real::VX), *vy = s.real(Real::VY), *vz = s.real(Real::VZ), *r = s.real(Real::Radius);
   const double x0 = domain_.lo[0], y0 = domain_.lo[1], z0 = domain_.lo[2];
   const double x1 = domain_.hi[0], y1 = domain_.hi[1], z1 = domain_.hi[2];
+  // |v| h <= limit r, as |v|^2 <= (reach r)^2 (h = 0: nothing moved; an infinite limit: none).
+  const double reach = h > 0.0 ? settings_.substep_move_limit / h : std::numeric_limits<double>::infinity();
+  const double reach2 = reach * reach;
   // A count in a double of the failed tests, summed within the particle and then added once
   // (no bools, no branch, one reduction): the form GCC vectorises without -ffast-math.
   // v - v is 0 for finite v, NaN for NaN and infinities; NaN fails every comparison.
   double failed = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
     const double here = (x[i] >= x0 ? 0.0 : 1.0) + (x[i] <= x1 ? 0.0 : 1.0) + (y[i] >= y0 ? 0.0 : 1.0) +
                         (y[i] <= y1 ? 0.0 : 1.0) + (z[i] >= z0 ? 0.0 : 1.0) + (z[i] <= z1 ? 0.0 : 1.0) +
                         (x[i] - x[i] == 0.0 ? 0.0 : 1.0) + (y[i] - y[i] == 0.0 ? 0.0 : 1.0) +
                         (z[i] - z[i] == 0.0 ? 0.0 : 1.0) + (vx[i] - vx[i] == 0.0 ? 0.0 : 1.0) +
-                        (vy[i] - vy[i] == 0.0 ? 0.0 : 1.0) + (vz[i] - vz[i] == 0.0 ? 0.0 : 1.0);
+                        (vy[i] - vy[i] == 0.0 ? 0.0 : 1.0) + (vz[i] - vz[i] == 0.0 ? 0.0 : 1.0) +
+                        (v2 <= reach2 * r[i] * r[i] ? 0.0 : 1.0);
     failed += here;
   }
   return failed == 0.0;
 }
 
-bool DemSolver::check_particles(double time) {
+bool DemSolver::check_particles(double time, double h) {
   const std::size_t n = particles_.size();
-  if (inside_and_finite(0, n)) return true;  // the usual case, without the per-particle branches
+  if (inside_and_finite(0, n, h)) return true;  // the usual case, without the per-particle branches
   View p(particles_);
   std::size_t escaped = 0, outflowed = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -507,7 +513,28 @@ bool DemSolver::check_particles(double time) {
       failure_ = buffer;
       return false;
     }
-    if (domain_.contains(p.x[i], p.y[i], p.z[i])) continue;
+    if (domain_.contains(p.x[i], p.y[i], p.z[i])) {
+      // Moving more than substep_move_limit (a run: DES_OVERLAP_ABORT) of its radius per substep,
+      // a particle can step over a contact (pass through a particle or a wall unseen) or land
+      // deeper in one than the overlap check allows: stop now, before it happens, with what to
+      // change. (One that already left the box is an escape or an outflow below.)
+      const double speed = std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+      if (speed * h > settings_.substep_move_limit * p.r[i]) {
+        char buffer[720];
+        std::snprintf(buffer, sizeof buffer,
+                      "particle %lld moves %.1f%% of its radius per DEM substep (%.3E m/s over %.3E s) at t = %.6E s, "
+                      "above the %.0f%% at which the run stops (DES_OVERLAP_ABORT): it could step over a contact "
+                      "(pass through a particle or a wall) or land in one deeper than that; recommended DTSOLID <= "
+                      "%.3E s for this speed (5%% of the radius per substep; now %.3E s): a stiffer contact (KN / "
+                      "E_YOUNG, DTSOLID follows the collision time) or a smaller DTSOLID, or less of what drives the "
+                      "particle (gas, electrostatic or user forces)",
+                      static_cast<long long>(p.id[i]), 100.0 * speed * h / p.r[i], speed, h, time,
+                      100.0 * settings_.substep_move_limit, 0.05 * p.r[i] / speed, settings_.dtsolid);
+        failure_ = buffer;
+        return false;
+      }
+      continue;
+    }
     if (escaped + outflowed == 0) escape_flags_.assign(n, 0);  // only when something left: that is rare
     escape_flags_[i] = 1;
     // Through an outlet it is an outflow (MFIX des/mass_outflow_dem.f deletes it), not a problem.
@@ -536,6 +563,36 @@ bool DemSolver::check_particles(double time) {
     neighbors_.build(particles_, domain_.search_box());
   }
   return true;
+}
+
+// What to change when an overlap is too large. When DTSOLID is already at most the
+// recommended collision time / 50, a smaller one does not help (an LSD contact reaches
+// v sqrt(m*/k_n) whatever the step): the contact is too soft for the impact speed.
+std::string DemSolver::overlap_remedy() const {
+  const double recommended = settings_.collision_time / 50.0;
+  char buffer[300];
+  if (settings_.dtsolid <= recommended * (1.0 + 1e-9))
+    std::snprintf(buffer, sizeof buffer,
+                  "DTSOLID = %.3E s is already the recommended DTSOLID <= collision time / 50 = %.3E s, so the "
+                  "contact is too soft for these impact speeds: stiffer KN / E_YOUNG, or slower impacts",
+                  settings_.dtsolid, recommended);
+  else
+    std::snprintf(buffer, sizeof buffer,
+                  "DTSOLID = %.3E s is too large or the contact too soft for these impact speeds (collision time "
+                  "%.3E s; recommended DTSOLID <= %.3E s, or stiffer KN / E_YOUNG)",
+                  settings_.dtsolid, settings_.collision_time, recommended);
+  return buffer;
+}
+
+std::string DemSolver::overlap_abort_message() const {
+  char buffer[200];
+  std::snprintf(buffer, sizeof buffer,
+                "overlap of particle %lld with %s%lld reached %.1f%% of the radius, above the %.0f%% at which the "
+                "run stops (DES_OVERLAP_ABORT): ",
+                static_cast<long long>(max_ratio_ids_[0]), max_ratio_ids_[1] < 0 ? "wall " : "particle ",
+                static_cast<long long>(max_ratio_ids_[1] < 0 ? -max_ratio_ids_[1] : max_ratio_ids_[1]),
+                100.0 * max_ratio_step_, 100.0 * settings_.overlap_abort);
+  return buffer + overlap_remedy();
 }
 
 bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravity, DesHooks& hooks) {
@@ -589,8 +646,16 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
     first_ab2_step_ = false;
     time += h;
     ++stats_.substeps;
-    if (!(fused && block_ok_) && !check_particles(time)) return false;
+    if (!(fused && block_ok_) && !check_particles(time, h)) return false;
     displacement_known = reuse_displacement && block_ok_;  // else particles may have been removed
+    // The overlap limit every substep (one compare): checked only at the end of the fluid step,
+    // a pair or a wall contact could go on deepening for the rest of it, up to a centre through
+    // the wall (removed as an escape) before the stop (issue 8 item 3).
+    if (max_ratio_step_ > settings_.overlap_abort) {
+      stats_.max_overlap_ratio = max_ratio_step_;
+      failure_ = overlap_abort_message();
+      return false;
+    }
     if (!hooks.call(DesCallPoint::Usr2, time, h)) return false;
   }
   stats_.max_overlap_ratio = max_ratio_step_;
@@ -604,29 +669,15 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
                     stats_.outflows_by_outlet[k]);
       notes_.emplace_back(buffer);
     }
-  if (max_ratio_step_ > settings_.overlap_abort) {
-    char buffer[400];
-    std::snprintf(buffer, sizeof buffer,
-                  "overlap of particle %lld with %s%lld reached %.1f%% of the radius, above the %.0f%% at which the "
-                  "run stops (DES_OVERLAP_ABORT): DTSOLID = %.3E s is too large or the contact too soft for these "
-                  "impact speeds (collision time %.3E s; recommended DTSOLID <= %.3E s, or stiffer KN / E_YOUNG)",
-                  static_cast<long long>(max_ratio_ids_[0]), max_ratio_ids_[1] < 0 ? "wall " : "particle ",
-                  static_cast<long long>(max_ratio_ids_[1] < 0 ? -max_ratio_ids_[1] : max_ratio_ids_[1]),
-                  100.0 * max_ratio_step_, 100.0 * settings_.overlap_abort, settings_.dtsolid,
-                  settings_.collision_time, settings_.collision_time / 50.0);
-    failure_ = buffer;
-    return false;
-  }
   if (max_ratio_step_ > settings_.overlap_warn) {
-    char buffer[400];
-    std::snprintf(buffer, sizeof buffer,
-                  "overlap reached %.1f%% of the radius (particle %lld, %s%lld), above DES_OVERLAP_WARN = %.0f%%: "
-                  "recommended DTSOLID <= %.3E s (collision time / 50; now %.3E s) or a stiffer contact",
+    char buffer[200];
+    std::snprintf(buffer, sizeof buffer, "overlap reached %.1f%% of the radius (particle %lld, %s%lld), above "
+                  "DES_OVERLAP_WARN = %.0f%%: ",
                   100.0 * max_ratio_step_, static_cast<long long>(max_ratio_ids_[0]),
                   max_ratio_ids_[1] < 0 ? "wall " : "particle ",
                   static_cast<long long>(max_ratio_ids_[1] < 0 ? -max_ratio_ids_[1] : max_ratio_ids_[1]),
-                  100.0 * settings_.overlap_warn, settings_.collision_time / 50.0, settings_.dtsolid);
-    warnings_.emplace_back(buffer);
+                  100.0 * settings_.overlap_warn);
+    warnings_.emplace_back(buffer + overlap_remedy());
   }
   return hooks.call(DesCallPoint::Usr3, time, settings_.dtsolid);
 }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,11 @@ struct DemSettings {
   long sort_interval = 1;
   double overlap_warn = 0.10;         // fraction of the smaller radius: warning
   double overlap_abort = 0.50;        // fraction of the smaller radius: the run stops
+  // Largest move of a particle in one substep, in its radius: beyond it the run stops, as the
+  // particle could step over a contact unseen (pass through a particle or a wall) or land in one
+  // deeper than overlap_abort. Off (infinite) unless set: a run sets DES_OVERLAP_ABORT here
+  // (model/run/dem_step.cpp); tests of free particles with a coarse DTSOLID leave it off.
+  double substep_move_limit = std::numeric_limits<double>::infinity();
 };
 
 struct DemStats {
@@ -71,6 +77,7 @@ class DemSolver {
   NeighborList& neighbors() { return neighbors_; }
   const Domain& domain() const { return domain_; }
   const DemSettings& settings() const { return settings_; }
+  void limit_substep_move(double radii) { settings_.substep_move_limit = radii; }
   const DemStats& stats() const { return stats_; }
   DemStats& stats() { return stats_; }
   double kinetic_energy() const;  // translational + rotational, J
@@ -105,8 +112,12 @@ class DemSolver {
   void pair_sweep(double dt, bool events, const PostForceUpdate* update, bool clear_after);
   void wall_candidates();
   void wall_forces(std::size_t begin, std::size_t end, double dt, bool events);
-  bool inside_and_finite(std::size_t begin, std::size_t end) const;
-  bool check_particles(double time);
+  // h: the substep just taken; a particle that moved more than substep_move_limit of its radius
+  // in it fails the test too (see check_particles).
+  bool inside_and_finite(std::size_t begin, std::size_t end, double h) const;
+  bool check_particles(double time, double h);
+  std::string overlap_abort_message() const;  // the stop at DES_OVERLAP_ABORT, with what to change
+  std::string overlap_remedy() const;         // what to change, for the overlap warning and stop
   void refresh_list_cache();
 
   ParticleStore particles_;

@@ -1,7 +1,7 @@
 // Effective dipole model (EDM) pair and wall forces: seed eqs. 7-8 (Giordano et al., after Chan 2020)
 // in the zero-charge-safe form of physics.md §2, plus the point-charge Coulomb force and the wall
 // images. Header-only kernels for the DEM inner loop: inline, no allocation, no exceptions; the only
-// branches are min/max (the overlap and pole guards below).
+// branches are the overlap and pole guards below.
 //
 // Conventions (physics.md, "Units"): SI; K = 1/(4 pi eps0); h is the CENTRE-TO-CENTRE distance; the
 // returned scalar is the force on either particle along the line of centres, positive = repulsion,
@@ -27,6 +27,22 @@ inline constexpr double conductor_permittivity = HUGE_VAL;
 // there, input validation should refuse the material (effective_dipole_pole_reachable); the clamp only
 // guarantees a finite force: 1/(1-4y)^2 <= 625.
 inline constexpr double effective_dipole_y_max = 0.24;
+
+// The pole guard of the kernels: when y = beta_i beta_j passes effective_dipole_y_max, both betas
+// are scaled by the same factor sqrt(y_max / y), so that y = y_max and the force stays the EDM of
+// two (less polarisable) spheres. Clamping y alone, as before issue 8, left beta_i, beta_j at their
+// full size in the numerator: with k = 12.99 at contact, equal like charges, that gave -35 x Coulomb
+// (attraction) where seed eq. 8 without the clamp is +0.38 x and the exact force +0.66 x
+// (tests/hard/test_hard_electrostatics.cpp). Continuous in h (the factor is 1 at y = y_max); only
+// materials with (k_i-1)(k_j-1) > 138.24 ever take the branch. Returns the y to use.
+[[nodiscard]] inline double effective_dipole_pole_guard(double& beta_i, double& beta_j) noexcept {
+  const double y = beta_i * beta_j;
+  if (y <= effective_dipole_y_max) return y;
+  const double scale = std::sqrt(effective_dipole_y_max / y);
+  beta_i *= scale;
+  beta_j *= scale;
+  return effective_dipole_y_max;
+}
 
 // True when y = beta_i beta_j can reach the pole 1/4 at contact (physics.md §3): with h >= r_i + r_j,
 // y <= (k_i-1)(k_j-1)/576, equality for equal radii, so the pole is reachable iff (k_i-1)(k_j-1) >= 144
@@ -58,7 +74,8 @@ struct EffectiveDipoleForce {
 // point-charge-plus-point-dipole model has no meaning once the spheres interpenetrate, beta grows as
 // 1/h^3 and y as 1/h^6 toward the pole, and K/h^2 is unbounded as h -> 0; holding the contact value
 // keeps the force bounded and continuous in h (the contact force model carries the overlap physics).
-// Pole guard: y is clamped to effective_dipole_y_max < 1/4 (see there), so the result is always finite.
+// Pole guard: y is held at effective_dipole_y_max < 1/4 (effective_dipole_pole_guard), so the result is
+// always finite.
 [[nodiscard]] inline EffectiveDipoleForce effective_dipole_pair_force_split(double q_i, double q_j, double r_i,
                                                                            double r_j, double k_i, double k_j,
                                                                            double h) noexcept {
@@ -66,9 +83,9 @@ struct EffectiveDipoleForce {
   const double inv_h = 1.0 / h_eval;
   const double rho_i = r_i * inv_h;
   const double rho_j = r_j * inv_h;
-  const double beta_i = ((k_i - 1.0) / 3.0) * rho_i * rho_i * rho_i;  // seed eq. 7 / physics.md §2
-  const double beta_j = ((k_j - 1.0) / 3.0) * rho_j * rho_j * rho_j;
-  const double y = std::min(beta_i * beta_j, effective_dipole_y_max);  // pole guard (physics.md §3)
+  double beta_i = ((k_i - 1.0) / 3.0) * rho_i * rho_i * rho_i;  // seed eq. 7 / physics.md §2
+  double beta_j = ((k_j - 1.0) / 3.0) * rho_j * rho_j * rho_j;
+  const double y = effective_dipole_pole_guard(beta_i, beta_j);  // physics.md §3
   const double one_minus_4y = 1.0 - 4.0 * y;
   const double denominator = one_minus_4y * one_minus_4y;
   const double qq = q_i * q_j;
@@ -88,9 +105,9 @@ struct EffectiveDipoleForce {
   const double inv_h = 1.0 / h_eval;
   const double rho_i = r_i * inv_h;
   const double rho_j = r_j * inv_h;
-  const double beta_i = ((k_i - 1.0) / 3.0) * rho_i * rho_i * rho_i;
-  const double beta_j = ((k_j - 1.0) / 3.0) * rho_j * rho_j * rho_j;
-  const double y = std::min(beta_i * beta_j, effective_dipole_y_max);  // pole guard
+  double beta_i = ((k_i - 1.0) / 3.0) * rho_i * rho_i * rho_i;
+  double beta_j = ((k_j - 1.0) / 3.0) * rho_j * rho_j * rho_j;
+  const double y = effective_dipole_pole_guard(beta_i, beta_j);
   const double one_minus_4y = 1.0 - 4.0 * y;
   const double denominator = one_minus_4y * one_minus_4y;
   const double qq = q_i * q_j;

@@ -21,6 +21,10 @@ enum class Model { Coulomb, Dipole, DipoleLongRange, DipolePoisson };
 enum class WallImage { None, Conducting, Insulating };
 constexpr int kMaxPhases = 10;
 constexpr double kStandardGravity = 9.80665;  // for F/(m g) when the case has no gravity
+// F_es / W above which particles fly (issue 8 item 3): a warning, once.
+constexpr double kFlyingRatio = 1.0e3;
+// (k_i-1)(k_j-1) above which the EDM at contact is more than 2x the exact force (k = 8 pairs).
+constexpr double kEdmAccurateLimit = 49.0;
 
 struct Settings {
   Model model = Model::Coulomb;
@@ -172,6 +176,7 @@ class ElectrostaticForces final : public usr::Module {
     if (!sr_done_ || refreshed || since_evaluation_ >= s_.interval ||
         moved_beyond(column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_)) {
       evaluate(ctx, v);
+      if (!warned_flying_) warn_if_flying(ctx, v);
       remember_positions(ctx, kEvaluatedAtColumns, v);
       sr_done_ = true;
       since_evaluation_ = 0;
@@ -313,8 +318,8 @@ class ElectrostaticForces final : public usr::Module {
         // an overlap is evaluated at contact, y is clamped below the pole.
         const double inv_e = h2 < contact * contact ? 1.0 / contact : inv_h;  // overlaps are rare: a branch, no divide
         const double inv_e3 = inv_e * inv_e * inv_e;
-        const double bi = ai * inv_e3, bj = alpha_[j] * inv_e3;
-        const double y = std::min(bi * bj, effective_dipole_y_max);
+        double bi = ai * inv_e3, bj = alpha_[j] * inv_e3;
+        const double y = effective_dipole_pole_guard(bi, bj);
         const double den = 1.0 - 4.0 * y;
         force = coulomb_constant * inv_e * inv_e *
                 (qi * qj * (1.0 + 6.0 * y + 8.0 * y * y) - 2.0 * (1.0 + 2.0 * y) * (bi * qj * qj + bj * qi * qi)) /
@@ -461,6 +466,41 @@ class ElectrostaticForces final : public usr::Module {
     field_.compute();
   }
 
+  // F_es / W of the forces just evaluated, warned about once when above kFlyingRatio: right at
+  // the evaluation, so that the warning comes before a stop of the DEM within the same step.
+  void warn_if_flying(tfx_context* ctx, const View& v) {
+    double g[3];
+    tfx_gravity(ctx, g);
+    double g_norm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (g_norm == 0.0) g_norm = kStandardGravity;
+    const bool far = has_far_field() && v.lr[0] && v.lr[1] && v.lr[2];
+    double ratio_max = 0.0;
+    for (std::size_t i = 0; i < v.n; ++i) {
+      double f2 = 0.0;
+      for (std::size_t a = 0; a < 3; ++a) {
+        const double f = v.sr[a][i] + (far ? v.lr[a][i] : 0.0);
+        f2 += f * f;
+      }
+      ratio_max = std::max(ratio_max, std::sqrt(f2) / (v.mass[i] * g_norm));
+    }
+    if (ratio_max > kFlyingRatio) warn_flying(ctx, ratio_max);
+  }
+
+  // Not an error (fine powders on a charged wall can hold that much), but the contacts were sized
+  // for gravity-driven impacts: said once, so that a stop of the DEM that follows (overlap or
+  // substep speed limit) points at its cause.
+  void warn_flying(tfx_context* ctx, double ratio_max) {
+    char line[480];
+    std::snprintf(line, sizeof line,
+                  "electrostatic forces reach %.3E times the particle weight (fes_over_weight_max, warned above "
+                  "%.0E): particles are thrown at speeds the contact stiffness and DTSOLID were not chosen for; "
+                  "if the DEM stops, lower the charges (DES_CHARGE_INIT, DES_TC_ACCELERATION) or stiffen the contact "
+                  "(KN / E_YOUNG, which also lowers DTSOLID)",
+                  ratio_max, kFlyingRatio);
+    tfx_log(ctx, 1, line);
+    warned_flying_ = true;
+  }
+
   void publish(tfx_context* ctx) {
     const View v = view_of(ctx);
     if (!v.ok()) return;
@@ -487,6 +527,7 @@ class ElectrostaticForces final : public usr::Module {
     const double n = v.n ? static_cast<double>(v.n) : 1.0;
     tfx_monitor_set(ctx, "fes_over_weight_mean", ratio / n);
     tfx_monitor_set(ctx, "fes_over_weight_max", ratio_max);
+    if (ratio_max > kFlyingRatio && !warned_flying_) warn_flying(ctx, ratio_max);
     tfx_monitor_set(ctx, "fes_sr_mean", sr_sum / n);
     tfx_monitor_set(ctx, "fes_lr_mean", lr_sum / n);
     if (!charging_) publish_charge_monitors(ctx);
@@ -505,6 +546,7 @@ class ElectrostaticForces final : public usr::Module {
   CellField field_;
   PoissonField poisson_;
   bool warned_ = false;
+  bool warned_flying_ = false;  // fes_over_weight_max passed kFlyingRatio (warned once per run)
   std::vector<double> restored_field_;
   std::vector<double> alpha_;       // per particle, see prepare_particles
   std::vector<std::size_t> cell_;   // per particle: its cell at the last evaluation (DIPOLE_LR)
@@ -538,7 +580,7 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
 
 void validate(tfx_context* ctx) {
   const Settings s = read_settings(ctx);
-  char message[300];
+  char message[480];
   std::string solids_model(32, '\0');
   if (tfx_keyword_string(ctx, "SOLIDS_MODEL", 1, 0, 0, solids_model.data(), solids_model.size()) != TFX_OK ||
       std::string(solids_model.c_str()) != "DEM")
@@ -562,6 +604,16 @@ void validate(tfx_context* ctx) {
                         "((k_i-1)(k_j-1) >= 144, physics.md 3): the model is invalid there; use COULOMB or lower k",
                         m, n, k_m, k_n);
           tfx_input_error(ctx, "DES_ES_DIELECTRIC", m, message);
+        } else if (real_keyword(ctx, "DES_ES_DIELECTRIC", n) && (k_m - 1.0) * (k_n - 1.0) > kEdmAccurateLimit) {
+          // Below the pole but near it the EDM is far off the exact two-sphere force at contact
+          // (physics.md §4 solver, gap 0.02 a, opposite charges): 2.2x at k = 8, 5.2x at 10, 31x at
+          // 12, 416x at 12.99 (tests/hard/test_hard_electrostatics.cpp).
+          std::snprintf(message, sizeof message,
+                        "phases %d and %d (k = %g, %g): (k_i-1)(k_j-1) = %.4g > %.0f, where the effective dipole force "
+                        "of touching, oppositely charged particles is more than twice the exact two-sphere force "
+                        "(5x at k = 10, 30x at k = 12, 400x near the pole); expect far too strong attraction at contact",
+                        m, n, k_m, k_n, (k_m - 1.0) * (k_n - 1.0), kEdmAccurateLimit);
+          tfx_input_warning(ctx, "DES_ES_DIELECTRIC", m, message);
         }
       }
     }

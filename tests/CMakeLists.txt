@@ -48,3 +48,9 @@ tribofix_test_folder(test_electrostatics electrostatics electrostatics)
 tribofix_test_folder(test_gas gas gas)
 tribofix_test_folder(test_cfd_dem cfd_dem cfd_dem)
 tribofix_test_folder(test_cfd_dem_long cfd_dem/long long)
+# Crash safety (SIGKILL during output, signals, superseded outputs) and input limits (issue 8).
+tribofix_test_folder(test_crash crash crash)
+tribofix_test_folder(test_crash_long crash/long long)
+# The hard-case suite (issue 8 item 3): every case a bounded answer or a clear stop, each run
+# under a time limit; in the default suite (about a minute in all).
+tribofix_test_folder(test_hard hard hard)

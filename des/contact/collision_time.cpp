@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -10,6 +11,11 @@
 #include "model/input/diagnostics.h"
 
 namespace tribofix::des::contact {
+
+namespace {
+// Substeps a contact must span at least (DTSOLID_FACTOR's lower bound, model/input keywords).
+constexpr double kMinSubstepsPerContact = 10.0;
+}  // namespace
 
 HertzCollision hertz_dimensionless_collision(double f) {
   constexpr double h = 1e-3;
@@ -149,6 +155,22 @@ DemTimeStep dem_time_step_from_deck(const input::Deck& deck, const ContactTable&
     diag.error(input::SourceLocation{input_file, 0}, "DTSOLID",
                "no finite collision time (restitution 0 makes the LSD contact critically "
                "damped); set DTSOLID");
+  // A given DTSOLID obeys the bound DTSOLID_FACTOR >= 10 puts on a computed one: a contact
+  // spans at least 10 substeps. Beyond it the contact law is not resolved (restitution and
+  // overlaps wrong, and at ~t_c/1.6 the explicit integration goes unstable); the overlap check
+  // would only catch it at a hard impact, so refuse it here with the value to use.
+  if (given && std::isfinite(out.collision_time) && *given > out.collision_time / kMinSubstepsPerContact) {
+    input::SourceLocation where = deck.where("DTSOLID");
+    if (where.is_default()) where = input::SourceLocation{input_file, 0};
+    char message[400];
+    std::snprintf(message, sizeof message,
+                  "DTSOLID = %.3E s resolves the shortest contact (phases %d-%d, collision time %.3E s) in %.1f "
+                  "substeps, fewer than the %d a contact needs (the bound DTSOLID_FACTOR >= 10 sets); set "
+                  "DTSOLID <= %.3E s (recommended: collision time / 50) or leave DTSOLID undefined",
+                  *given, out.phase_i, out.phase_j, out.collision_time, out.collision_time / *given,
+                  static_cast<int>(kMinSubstepsPerContact), out.collision_time / 50.0);
+    diag.error(where, "DTSOLID", message);
+  }
   return out;
 }
 

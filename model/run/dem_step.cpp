@@ -1,6 +1,8 @@
 #include "model/run/dem_step.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "des/dem_setup.h"
 #include "des/io/monitor_csv.h"
@@ -111,6 +113,10 @@ class DemStep final : public StepStage {
       if (!refuse_initial_overlaps(ctx, services, particles)) return;
     }
     solver_ = des::make_dem_solver(deck_, input_file_.string(), std::move(particles));
+    if (!restarted && !refuse_wall_overlaps(ctx, services, solver_->particles(), solver_->domain())) return;
+    // A particle moving more than DES_OVERLAP_ABORT of its radius in one substep stops the run
+    // (des/dem_solver.h: it could pass through a particle or a wall unseen).
+    solver_->limit_substep_move(deck_.real("DES_OVERLAP_ABORT"));
     // Columns the modules asked for while being created (e.g. "charge"); a restored store has them.
     for (const auto& [column, initial_value] : ctx->pending_columns) solver_->particles().add_column(column, initial_value);
     ctx->pending_columns.clear();
@@ -158,10 +164,25 @@ class DemStep final : public StepStage {
                   deck_.string("DES_INTG_METHOD").c_str());
     services.log(2, line);
 
+    // NFACTOR (MFIX init_settling_dem.f): a new coupled run first takes NFACTOR DEM substeps
+    // without the gas (no drag or pressure force, no usr*_des hooks); TIME does not advance.
+    if (!restarted && link_ && deck_.integer("NFACTOR") > 0) {
+      SettlingHooks idle;
+      const long settling = deck_.integer("NFACTOR");
+      if (!solver_->advance(ctx->time, static_cast<double>(settling) * settings.dtsolid, ctx->gravity, idle)) {
+        tfx_fail(ctx, ("DEM settling period (NFACTOR): " + solver_->failure()).c_str());
+        return;
+      }
+      services.log(2, "DEM settling period: NFACTOR = " + std::to_string(settling) +
+                          " substeps without gas coupling, done (TIME unchanged)");
+    }
+
     const std::optional<double> interval = des::io::snapshot_interval(deck_);
     snapshots_ = std::make_unique<des::io::SnapshotWriter>(run_dir_, ctx->run_name, interval.value_or(0.0));
+    if (link_) snapshots_->set_grid_source(link_->gas_snapshot_source());  // CFD-DEM: the gas in the same file
     vtp_ = std::make_unique<des::io::VtpOutput>(des::io::vtp_series_from_deck(deck_, ctx->run_name), run_dir_);
-    monitor_ = std::make_unique<des::io::MonitorCsv>(des::io::MonitorCsv::path_for(run_dir_, ctx->run_name));
+    monitor_ = std::make_unique<des::io::MonitorCsv>(des::io::MonitorCsv::path_for(run_dir_, ctx->run_name),
+                                                     des::io::superseded_folder(run_dir_, ctx->run_name));
     monitor_->add_dem_columns();
     monitor_->add_column("outflows");
     try {
@@ -210,6 +231,62 @@ class DemStep final : public StepStage {
     return true;
   }
 
+  // The same for the walls: a particle of a new run whose centre is nearer a solid wall than
+  // its radius (on the wall, or outside it) starts with a wall contact; beyond
+  // kInitialOverlapLimit of the radius that is refused, naming the particle and the wall (else
+  // the first step's overlap check would stop it with a misleading "DTSOLID too large").
+  static bool refuse_wall_overlaps(tfx_context* ctx, StageServices& services, const des::ParticleStore& particles,
+                                   const des::Domain& domain) {
+    struct Found {
+      double ratio;
+      std::int64_t id;
+      int wall;
+      double centre;
+    };
+    static const char* const kFaces[7] = {"", "x-", "x+", "y-", "y+", "z-", "z+"};
+    const double* x[3] = {particles.real(des::Real::X), particles.real(des::Real::Y), particles.real(des::Real::Z)};
+    const double* r = particles.real(des::Real::Radius);
+    const std::int64_t* id = particles.integer(des::Int::Id);
+    std::vector<Found> found;
+    for (const des::Wall& wall : domain.walls) {
+      const std::size_t a = static_cast<std::size_t>(wall.axis);
+      for (std::size_t i = 0; i < particles.size(); ++i) {
+        const double overlap = r[i] - wall.inward * (x[a][i] - wall.position);
+        if (overlap > 0.0 && wall.covers(x[0][i], x[1][i], x[2][i]))
+          found.push_back({overlap / r[i], id[i], wall.number, x[a][i]});
+      }
+    }
+    std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
+      return a.ratio != b.ratio ? a.ratio > b.ratio : a.id != b.id ? a.id < b.id : a.wall < b.wall;
+    });
+    const auto describe = [&](const Found& f) {
+      char buffer[200];
+      std::snprintf(buffer, sizeof buffer, "particle %lld overlaps wall %d (%s) by %.2f%% of its radius (centre %c = %.4E m)",
+                    static_cast<long long>(f.id), f.wall, kFaces[std::clamp(f.wall, 0, 6)], 100.0 * f.ratio,
+                    "xyz"[(f.wall - 1) / 2 % 3], f.centre);
+      return std::string(buffer);
+    };
+    const auto large = static_cast<std::size_t>(
+        std::count_if(found.begin(), found.end(), [](const Found& f) { return f.ratio > kInitialOverlapLimit; }));
+    if (large > 0) {
+      constexpr std::size_t shown = 5;
+      std::string message = "the initial particles overlap the walls: " + std::to_string(large) +
+                            " contact(s) by more than " + std::to_string(static_cast<int>(100.0 * kInitialOverlapLimit)) +
+                            "% of the radius (worst first):";
+      for (std::size_t k = 0; k < large && k < shown; ++k) message += "\n  " + describe(found[k]);
+      if (large > shown) message += "\n  ... and " + std::to_string(large - shown) + " more";
+      message += "\nmove them at least one radius inside the walls (particle_input.csv / particle_input.dat) or seed "
+                 "the IC regions with GENER_PART_CONFIG = .T.";
+      tfx_fail(ctx, message.c_str());
+      return false;
+    }
+    if (!found.empty())
+      services.log(1, "the initial particles overlap the walls: " + std::to_string(found.size()) +
+                          " contact(s) by less than " + std::to_string(static_cast<int>(100.0 * kInitialOverlapLimit)) +
+                          "% of the radius (these contacts start with a force); the largest: " + describe(found[0]));
+    return true;
+  }
+
   void advance(tfx_context* ctx) override {
     Hooks hooks(*ctx, *services_, link_.get());
     if (!solver_->advance(ctx->time, ctx->dt, ctx->gravity, hooks)) {
@@ -245,6 +322,15 @@ class DemStep final : public StepStage {
       for (const auto& [column, value] : ctx_->monitor_values) monitor_->set(column, value);
     monitor_->write_row(time);
   }
+
+  // No hooks at all: the NFACTOR settling substeps.
+  class SettlingHooks final : public des::DesHooks {
+   public:
+    bool call(des::DesCallPoint, double, double) override { return true; }
+    bool wants_contact_events() const override { return false; }
+    bool contact_events(std::span<const tfx_contact_event>) override { return true; }
+    bool acts_at(des::DesCallPoint) const override { return false; }
+  };
 
   // The modules' usrN_des hooks and contact events, with ctx updated for them.
   class Hooks final : public des::DesHooks {

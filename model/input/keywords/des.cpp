@@ -53,7 +53,7 @@ const tfx_keyword_spec kTable[] = {
     {.name = "NFACTOR", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
      .default_value = "0", .range = "[0,)", .allowed = "", .category = kDem,
      .doc = "Pure-DEM settling steps before the gas-solids coupling starts",
-     .status = TFX_KW_NOT_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
+     .status = TFX_KW_IMPLEMENTED, .note = "NFACTOR DTSOLID substeps without drag, pressure force or usr*_des hooks at the start of a NEW CFD-DEM run, TIME unchanged (MFIX init_settling_dem.f); no effect in pure DEM runs or restarts", .flags = 0, .accepted = nullptr},
     {.name = "DES_USR_VAR_SIZE", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
      .default_value = "0", .range = "[0,)", .allowed = "", .category = kDem,
      .doc = "Number of per-particle user variables DES_USR_VAR (they follow particles through "
