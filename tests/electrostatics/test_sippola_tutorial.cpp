@@ -65,7 +65,7 @@ TEST(SippolaTutorial, TinyBatchOfTheThreeModelsWithItsFigures) {
     int column = 0;
     while (std::getline(cells, cell, ',')) {
       ++column;
-      if (column == 7) continue;  // held fraction: needs 50 ms of snapshots
+      if (column == 7 || column == 9) continue;  // held fractions: need 50 and 10 ms of snapshots
       EXPECT_TRUE(std::isfinite(std::stod(cell))) << line;
       if (column == 2) {
         EXPECT_LT(std::stod(cell), 0.0) << "mean charge: " << line;
@@ -73,6 +73,18 @@ TEST(SippolaTutorial, TinyBatchOfTheThreeModelsWithItsFigures) {
     }
   }
   EXPECT_EQ(rows, 3);
+  // The claims table: a header, a rule and one row per model, no NaN in the charge, F_es/W and
+  // wall-layer columns (the long-/short-range ratio is "-" for the models without a far field).
+  std::istringstream claims(read_file(dir.path() / "batch" / "comparison" / "claims.md"));
+  std::vector<std::string> claim_rows;
+  for (std::string row; std::getline(claims, row);)
+    if (!row.empty()) claim_rows.push_back(row);
+  ASSERT_EQ(claim_rows.size(), 5u) << read_file(dir.path() / "batch" / "comparison" / "claims.md");
+  for (std::size_t k = 2; k < claim_rows.size(); ++k) {
+    EXPECT_EQ(claim_rows[k].find("nan"), std::string::npos) << claim_rows[k];
+    const bool far = claim_rows[k].rfind("| DIPOLE_LR |", 0) == 0;
+    EXPECT_EQ(claim_rows[k].find("| - |") == std::string::npos, far) << claim_rows[k];
+  }
   // Charge conservation: what the particles lost, the walls gained (the monitor's last row).
   for (const char* model : {"COULOMB", "DIPOLE", "DIPOLE_LR"}) {
     std::istringstream monitor(read_file(dir.path() / "batch" / (std::string("DES_ES_MODEL=") + model) / "SIPPOLA_monitor.csv"));

@@ -12,7 +12,9 @@ Reads each scenario folder's SIPPOLA_monitor.csv, SIPPOLA_gas_monitor.csv and pa
   wall_layer.png         fraction of particles within one diameter of a side wall, and of those
                          the fraction there for more than 50 ms (consecutive snapshots)
   pressure_drop.png      bed pressure drop (end faces) vs time
-and prints sippola_summary.csv (the numbers the tutorial README quotes). Needs Debian's
+and prints sippola_summary.csv (the numbers the tutorial README quotes) and claims.md (the seed's
+claims (a)-(d) against these runs: charging half-time and plateau, F_es/W, long- vs short-range
+force, wall layers and the centre's share). Needs Debian's
 python3-matplotlib, python3-numpy and python3-h5py (scripts/setup.sh installs them).
 """
 import csv
@@ -29,7 +31,8 @@ import numpy as np  # noqa: E402
 
 WIDTH = 0.010      # column cross-section, m (mfix.dat)
 DIAMETER = 276e-6  # m
-HOLD = 0.050       # s: "held at the wall" threshold
+HOLD = 0.050       # s: "held at the wall" threshold (issue 6)
+SHORT_HOLD = 0.010  # s: the same for runs shorter than HOLD
 
 
 def monitor(path):
@@ -57,9 +60,9 @@ def snapshots(folder):
     return out
 
 
-def wall_layer(snaps):
-    """time, fraction near a side wall, fraction of those held > HOLD (near the wall in every
-    snapshot of the last HOLD seconds)."""
+def wall_layer(snaps, hold=HOLD):
+    """time, fraction near a side wall, fraction of those held > hold (near the wall in every
+    snapshot of the last `hold` seconds)."""
     times, near_fraction, held_fraction = [], [], []
     history = []  # (time, set of ids near a wall)
     for t, ids, x, _ in snaps:
@@ -68,13 +71,71 @@ def wall_layer(snaps):
         history.append((t, near))
         held = set(near)
         for t_old, old in history:
-            if t - t_old <= HOLD + 1e-9:
+            if t - t_old <= hold + 1e-9:
                 held &= old
-        enough = history[0][0] <= t - HOLD + 1e-9
+        enough = history[0][0] <= t - hold + 1e-9
         times.append(t)
         near_fraction.append(len(near) / max(1, len(ids)))
         held_fraction.append(len(held) / max(1, len(near)) if enough and near else np.nan)
     return np.array(times), np.array(near_fraction), np.array(held_fraction)
+
+
+def charge_metrics(m):
+    """Final mean charge (last-quarter mean), the time the mean charge first reached half of it,
+    and the plateau indicator: the charging rate of the last quarter over the run's mean rate
+    (1 = still charging at the average pace, 0 = flat)."""
+    t, q = m["time"], np.abs(m["charge_mean"])
+    ok = np.isfinite(q)
+    t, q = t[ok], q[ok]
+    if len(t) < 4 or t[-1] <= 0:
+        return np.nan, np.nan, np.nan
+    tail = t >= 0.75 * t[-1]
+    q_end = np.mean(q[tail])
+    t_half = t[np.argmax(q >= 0.5 * q_end)] if q_end > 0 else np.nan
+    t0 = t[tail][0]
+    late_rate = (q[-1] - q[tail][0]) / max(t[-1] - t0, 1e-30)
+    mean_rate = q[-1] / t[-1]
+    return q_end, t_half, late_rate / mean_rate if mean_rate > 0 else np.nan
+
+
+def layers_of(snap):
+    """Of the particles of a snapshot: the fractions within 0-1, 1-2 and 2-3 diameters of the
+    nearest side wall, and the fraction in the central square of half the width (a quarter of
+    the cross-section: 0.25 when the particles are spread evenly over it)."""
+    _, _, x, _ = snap
+    d = np.minimum.reduce([x[:, 0], WIDTH - x[:, 0], x[:, 2], WIDTH - x[:, 2]])
+    n = max(1, len(d))
+    bands = [np.count_nonzero((d >= k * DIAMETER) & (d < (k + 1) * DIAMETER)) / n for k in range(3)]
+    centre = np.count_nonzero((np.abs(x[:, 0] - WIDTH / 2) < WIDTH / 4) & (np.abs(x[:, 2] - WIDTH / 2) < WIDTH / 4)) / n
+    return bands, centre
+
+
+def write_claims(out, names, mons, snaps):
+    """claims.md: the seed's claims (a)-(d) with the numbers of these runs, one row per model."""
+    rows = []
+    for name, m, s in zip(names, mons, snaps):
+        if "time" not in m or len(m["time"]) < 4:
+            continue
+        q_end, t_half, plateau = charge_metrics(m)
+        tail = m["time"] >= 0.75 * m["time"][-1]
+        fw = np.nanmean(m["fes_over_weight_mean"][tail])
+        sr = np.nanmean(m["fes_sr_mean"][tail])
+        lr = np.nanmean(m["fes_lr_mean"][tail]) if "fes_lr_mean" in m else np.nan
+        bands, centre = layers_of(s[-1]) if s else ([np.nan] * 3, np.nan)
+        bands0, centre0 = layers_of(s[0]) if s else ([np.nan] * 3, np.nan)
+        rows.append((name, m["time"][-1], q_end * 1e12, t_half, plateau, fw, lr / sr if sr > 0 and lr > 0 else np.nan,
+                     bands, bands0, centre, centre0))
+    with open(os.path.join(out, "claims.md"), "w") as f:
+        f.write("| model | end (s) | (a) |mean charge|, last quarter (pC) | (a) time to half of it (s) | "
+                "(a) late/mean charging rate | (b) mean F_es/W, last quarter | (c) mean F_LR / F_SR | "
+                "(d) within 0-1 / 1-2 / 2-3 d of a side wall, last snapshot (first) | (d) in the central quarter, last (first) |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|\n")
+        for name, t_end, q, th, pl, fw, ratio, b, b0, c, c0 in rows:
+            f.write(f"| {name} | {t_end:.3f} | {q:.3g} | {th:.3g} | {pl:.2f} | {fw:.3g} | "
+                    f"{'-' if not np.isfinite(ratio) else f'{ratio:.3g}'} | "
+                    f"{b[0]:.3f} / {b[1]:.3f} / {b[2]:.3f} ({b0[0]:.3f} / {b0[1]:.3f} / {b0[2]:.3f}) | {c:.3f} ({c0:.3f}) |\n")
+    with open(os.path.join(out, "claims.md")) as f:
+        print(f.read(), end="")
 
 
 def main(batch):
@@ -133,13 +194,17 @@ def main(batch):
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
     layers = {}
-    for name, s in zip(names, snaps):
+    for k, (name, s) in enumerate(zip(names, snaps)):
         t, near, held = wall_layer(s)
-        layers[name] = (near, held)
-        a1.plot(t, near, label=name)
-        a2.plot(t, held, label=name)
+        _, _, held_short = wall_layer(s, SHORT_HOLD)
+        layers[name] = (near, held, held_short)
+        colour = f"C{k}"
+        a1.plot(t, near, label=name, color=colour)
+        a2.plot(t, held, label=f"{name}, > {HOLD * 1e3:.0f} ms", color=colour)
+        a2.plot(t, held_short, "--", label=f"{name}, > {SHORT_HOLD * 1e3:.0f} ms", color=colour)
     a1.set_ylabel("within 1 d of a side wall")
-    a2.set_ylabel(f"of those, held > {HOLD * 1e3:.0f} ms")
+    a2.set_ylabel("of those, held at the wall")
+    a2.legend(fontsize="small")
     a2.set_xlabel("time (s)")
     a1.legend()
     fig.tight_layout()
@@ -161,21 +226,23 @@ def main(batch):
     with open(os.path.join(out, "sippola_summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["model", "end_time_s", "charge_mean_pC", "fes_over_weight", "fes_sr_mean_N", "fes_lr_mean_N",
-                    "wall_fraction", "wall_held_fraction", "pressure_drop_pa"])
+                    "wall_fraction", "wall_held_fraction", "pressure_drop_pa", "wall_held_10ms_fraction"])
         for name, m, g in zip(names, mons, gas):
             if "time" not in m or len(m["time"]) == 0:
                 continue
             tail = m["time"] >= 0.75 * m["time"][-1]
             gtail = g["time"] >= 0.75 * g["time"][-1] if "time" in g else None
-            near, held = layers.get(name, (np.array([np.nan]), np.array([np.nan])))
+            near, held, held_short = layers.get(name, (np.array([np.nan]),) * 3)
             row = [name, m["time"][-1], np.nanmean(m["charge_mean"][tail]) * 1e12, np.nanmean(m["fes_over_weight_mean"][tail]),
                    np.nanmean(m["fes_sr_mean"][tail]), np.nanmean(m["fes_lr_mean"][tail]) if "fes_lr_mean" in m else np.nan,
                    near[-1] if len(near) else np.nan, held[-1] if len(held) else np.nan,
-                   np.nanmean(g["pressure_drop_faces_pa"][gtail]) if gtail is not None else np.nan]
+                   np.nanmean(g["pressure_drop_faces_pa"][gtail]) if gtail is not None else np.nan,
+                   held_short[-1] if len(held_short) else np.nan]
             w.writerow([row[0]] + [f"{v:.4g}" for v in row[1:]])
             summary.append(row)
     for row in summary:
         print(", ".join([row[0]] + [f"{v:.4g}" for v in row[1:]]))
+    write_claims(out, names, mons, snaps)
 
 
 if __name__ == "__main__":
