@@ -55,6 +55,9 @@ class NeighborList {
   void build(ParticleStore& store, const SearchBox& box);
   // The next build re-sorts the particles whatever the interval (restart points).
   void request_sort() { builds_since_sort_ = 0; }
+  // Changes the re-sort interval (0 = never): the parallel DEM keeps its ghost rows after the
+  // owned ones, so its list must not permute the store (model/parallel/dem_parallel.h).
+  void set_sort_interval(long interval) { settings_.sort_interval = interval; }
   // Rebuilds when needed (displacement > skin/2, or the interval); true when it rebuilt.
   bool update(ParticleStore& store, const SearchBox& box, long substep);
   // For a caller that moves the particles block by block (the DEM's fused sweep) and so can

@@ -32,6 +32,7 @@ target_sources(tribofix_core PRIVATE
   run/run_log.cpp
   run/restart_file.cpp
   run/run_loop.cpp
+  run/parallel_support.cpp
   run/run_validation.cpp
   run/usr_plugin_module.cpp
   run/dem_step.cpp

@@ -103,6 +103,8 @@ class VtpSeries {
 
   const VtpSeriesSettings& settings() const { return settings_; }
   VtpSeriesSettings& settings() { return settings_; }
+  // When the interval says a file is due (the region's time window may still skip it).
+  const OutputClock& clock() const { return clock_; }
   std::filesystem::path pvd_path() const;
   std::filesystem::path vtp_path(int frame) const;
   const std::vector<PvdEntry>& entries() const { return entries_; }

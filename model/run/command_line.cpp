@@ -16,6 +16,7 @@
 #include "model/run/gas_step.h"
 #include "model/run/module_table.h"
 #include "model/run/plugin_builder.h"
+#include "model/run/parallel_support.h"
 #include "model/run/plugin_loader.h"
 #include "model/run/run_loop.h"
 #include "tribofix/build_config.h"
@@ -217,9 +218,11 @@ int tribofix_main(int argc, char** argv) {
       else diagnostics.warning(d.where, d.keyword, d.message);
     }
   }
-  diagnostics.print(std::cerr);
+  // Every rank of a parallel run parses the same deck: rank 0 reports.
+  const bool report = world_ranks().rank == 0;
+  if (report) diagnostics.print(std::cerr);
   if (diagnostics.has_errors()) {
-    std::cerr << "tribofix: " << diagnostics.error_count() << " error" << (diagnostics.error_count() == 1 ? "" : "s")
+    if (report) std::cerr << "tribofix: " << diagnostics.error_count() << " error" << (diagnostics.error_count() == 1 ? "" : "s")
               << " in " << file_label << (cl.overrides.empty() ? "" : " and the command line")
               << "; nothing was run.\n";
     return 1;

@@ -1,5 +1,7 @@
 #include "model/run/dem_step.h"
 
+#include <mpi.h>
+
 #include <cstdio>
 
 #include "des/dem_setup.h"
@@ -9,6 +11,7 @@
 #include "des/io/vtp_writer.h"
 #include "des/particle_source.h"
 #include "des/wall_charge.h"
+#include "model/parallel/dem_parallel.h"
 #include "model/run/usr_context.h"
 
 namespace tribofix::run {
@@ -21,13 +24,18 @@ namespace {
 class ContactHistorySection final : public RestartSection {
  public:
   const char* name() const override { return "contact_history"; }
-  void attach(des::DemSolver* solver) { solver_ = solver; }
+  // The list whose payloads are written: the solver's, or (parallel runs) rank 0's list over
+  // the gathered particles, built as a restored serial run builds it.
+  void attach(des::NeighborList* list, std::size_t spring, std::size_t state) {
+    list_ = list;
+    spring_handle_ = spring;
+    state_handle_ = state;
+  }
   void write(hid_t group) const override {
-    const des::NeighborList& list = solver_->neighbors();
-    const std::size_t pairs = list.pair_count();
+    const std::size_t pairs = list_->pair_count();
     des::io::write_restart_value(group, "pairs", static_cast<std::int64_t>(pairs));
-    write_payload(group, "spring", solver_->spring_payload(), pairs);
-    write_payload(group, "state", solver_->state_payload(), pairs);
+    write_payload(group, "spring", spring_handle_, pairs);
+    write_payload(group, "state", state_handle_, pairs);
   }
   void read(hid_t group) override {
     pairs_ = static_cast<std::size_t>(des::io::read_restart_integer(group, "pairs"));
@@ -47,11 +55,11 @@ class ContactHistorySection final : public RestartSection {
 
  private:
   void write_payload(hid_t group, const char* name, std::size_t handle, std::size_t pairs) const {
-    des::NeighborList& list = solver_->neighbors();
-    const std::size_t width = list.payload_width(handle);
-    des::io::write_restart_array(group, name, std::span<const double>(list.payload(handle), pairs * width), width);
+    const std::size_t width = list_->payload_width(handle);
+    des::io::write_restart_array(group, name, std::span<const double>(list_->payload(handle), pairs * width), width);
   }
-  des::DemSolver* solver_ = nullptr;
+  des::NeighborList* list_ = nullptr;
+  std::size_t spring_handle_ = 0, state_handle_ = 0;
   std::size_t pairs_ = 0;
   std::vector<double> spring_, state_;
   bool loaded_ = false;
@@ -87,7 +95,27 @@ class DemStep final : public StepStage {
     return {&read_section_};
   }
   void prepare_restart() override {
-    if (solver_) solver_->rebuild_neighbors();
+    if (!solver_) return;
+    if (!parallel_) {
+      solver_->rebuild_neighbors();
+      return;
+    }
+    // Collective: rank 0 gathers the particles and the contact history and builds the list a
+    // restored serial run builds from them (sorted first build), so the file is a serial restart
+    // that any rank count reads (N -> M; docs/parallel.md).
+    parallel_->gather(solver_->particles(), gathered_);
+    const std::vector<parallel::PairHistory> history = parallel_->gather_history(*solver_);
+    const std::string summary = parallel_->summary();
+    if (!parallel_->root()) return;
+    services_->log(2, summary);
+    const des::NeighborList::Settings& own = solver_->neighbors().settings();
+    gathered_list_ = std::make_unique<des::NeighborList>(
+        des::NeighborList::Settings{own.skin, own.rebuild_interval, 1, own.rebuild_margin});
+    const std::size_t spring = gathered_list_->add_pair_payload(3);
+    const std::size_t state = gathered_list_->add_pair_payload(2);
+    gathered_list_->build(gathered_, solver_->domain().search_box());
+    parallel::DemParallel::apply_history(*gathered_list_, gathered_, spring, state, history, gathered_.size());
+    history_.attach(gathered_list_.get(), spring, state);
   }
 
   void initialize(tfx_context* ctx, StageServices& services, bool restarted) override {
@@ -121,8 +149,9 @@ class DemStep final : public StepStage {
                     "bit-identically");
       return;
     }
-    history_.attach(solver_.get());
-    write_section_ = std::make_unique<des::io::ParticleRestartSection>(solver_->particles());
+    history_.attach(&solver_->neighbors(), solver_->spring_payload(), solver_->state_payload());
+    if (!start_parallel(ctx, services)) return;
+    write_section_ = std::make_unique<des::io::ParticleRestartSection>(parallel_ ? gathered_ : solver_->particles());
     write_section_->add_part(history_);
     write_section_->add_part(wall_charges_);
     if (!wall_charges_.configure(solver_->domain(), grid_cells(deck_))) {
@@ -158,23 +187,64 @@ class DemStep final : public StepStage {
                   deck_.string("DES_INTG_METHOD").c_str());
     services.log(2, line);
 
-    const std::optional<double> interval = des::io::snapshot_interval(deck_);
-    snapshots_ = std::make_unique<des::io::SnapshotWriter>(run_dir_, ctx->run_name, interval.value_or(0.0));
-    vtp_ = std::make_unique<des::io::VtpOutput>(des::io::vtp_series_from_deck(deck_, ctx->run_name), run_dir_);
-    monitor_ = std::make_unique<des::io::MonitorCsv>(des::io::MonitorCsv::path_for(run_dir_, ctx->run_name));
-    monitor_->add_dem_columns();
-    monitor_->add_column("outflows");
+    // Parallel runs: the files are written by rank 0 from the gathered particles.
+    const bool writer = !parallel_ || parallel_->root();
+    std::string error;
     try {
-      for (const std::string& column : ctx->monitor_columns) monitor_->add_column(column);
+      if (writer) {
+        const std::optional<double> interval = des::io::snapshot_interval(deck_);
+        snapshots_ = std::make_unique<des::io::SnapshotWriter>(run_dir_, ctx->run_name, interval.value_or(0.0));
+        vtp_ = std::make_unique<des::io::VtpOutput>(des::io::vtp_series_from_deck(deck_, ctx->run_name), run_dir_);
+        monitor_ = std::make_unique<des::io::MonitorCsv>(des::io::MonitorCsv::path_for(run_dir_, ctx->run_name));
+        monitor_->add_dem_columns();
+        monitor_->add_column("outflows");
+        for (const std::string& column : ctx->monitor_columns) monitor_->add_column(column);
+        snapshots_->start(ctx->time, ctx->dt, restarted);
+        vtp_->start(ctx->time, ctx->dt, restarted);
+        monitor_->start(restarted, ctx->time);
+      }
       ctx->monitor_started = true;
-      snapshots_->start(ctx->time, ctx->dt, restarted);
-      vtp_->start(ctx->time, ctx->dt, restarted);
-      monitor_->start(restarted, ctx->time);
-      // The outputs at the start of a new run; a continued run has them from before its restart.
-      if (!restarted) write_outputs(ctx->time, ctx->dt, ctx->nstep);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    if (parallel_ && !parallel_->agree(error.empty())) {
+      tfx_fail(ctx, parallel_->failure_text(error).c_str());
+      return;
+    }
+    if (!error.empty()) {
+      tfx_fail(ctx, error.c_str());
+      return;
+    }
+    // The outputs at the start of a new run; a continued run has them from before its restart.
+    if (!restarted) end_step_outputs(ctx);
+  }
+
+  // Several ranks: only the cases the parallel DEM supports (model/run/parallel_support.h lets
+  // nothing else reach here), then the decomposition. False (ctx failed) on every rank alike.
+  bool start_parallel(tfx_context* ctx, StageServices& services) {
+    int initialized = 0, ranks = 1;
+    MPI_Initialized(&initialized);
+    if (initialized) MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    if (ranks <= 1) return true;
+    if (solver_->settings().integrator == des::Integrator::VelocityVerlet) {
+      tfx_fail(ctx, "DES_INTG_METHOD = 'VELOCITY_VERLET' is not parallel yet (its drift comes before the ghost "
+                    "update); use EULER or ADAMS_BASHFORTH, or run on 1 rank");
+      return false;
+    }
+    if (!solver_->domain().outlets.empty()) {
+      tfx_fail(ctx, "particle outlets (PO/MO BCs) are not parallel yet: run this case on 1 rank");
+      return false;
+    }
+    try {
+      parallel_ = std::make_unique<parallel::DemParallel>(MPI_COMM_WORLD, deck_, input_file_.string(), *solver_);
+      parallel_->start(*solver_);
     } catch (const std::exception& e) {
       tfx_fail(ctx, e.what());
+      return false;
     }
+    services.log(2, parallel_->describe());
+    ctx->particles = &solver_->particles();
+    return true;
   }
 
   // Particles of a new run (read from a file) that overlap: more than kInitialOverlapLimit of
@@ -211,8 +281,20 @@ class DemStep final : public StepStage {
   }
 
   void advance(tfx_context* ctx) override {
-    Hooks hooks(*ctx, *services_, link_.get());
-    if (!solver_->advance(ctx->time, ctx->dt, ctx->gravity, hooks)) {
+    Hooks hooks(*ctx, *services_, link_.get(), parallel_.get(), solver_.get());
+    const bool ok = solver_->advance(ctx->time, ctx->dt, ctx->gravity, hooks);
+    if (parallel_) {
+      // Every rank agrees before the step ends (a rank whose solver stopped meets the others'
+      // per-substep agreement, see DemParallel::agree), and rank 0 logs the failing rank's text.
+      const bool collective = parallel_->collective_failure();
+      if (collective || !parallel_->agree(ok)) {
+        const std::string mine = collective ? parallel_->failure()
+                                            : ok ? std::string() : (ctx->failed ? ctx->failure : solver_->failure());
+        const std::string text = parallel_->failure_text(mine);
+        if (!ctx->failed) tfx_fail(ctx, text.c_str());
+        return;
+      }
+    } else if (!ok) {
       if (!ctx->failed) tfx_fail(ctx, solver_->failure().c_str());
     }
     for (const std::string& warning : solver_->take_warnings()) services_->log(1, warning);
@@ -220,15 +302,49 @@ class DemStep final : public StepStage {
     ctx->particles = &solver_->particles();
   }
 
-  void end_step(tfx_context* ctx) override {
-    try {
-      write_outputs(ctx->time, ctx->dt, ctx->nstep);
-    } catch (const std::exception& e) {
-      tfx_fail(ctx, e.what());
-    }
-  }
+  void end_step(tfx_context* ctx) override { end_step_outputs(ctx); }
 
  private:
+  void end_step_outputs(tfx_context* ctx) {
+    std::string error;
+    try {
+      if (parallel_)
+        write_outputs_parallel(ctx->time, ctx->dt, ctx->nstep);
+      else
+        write_outputs(ctx->time, ctx->dt, ctx->nstep);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    if (parallel_ && !parallel_->agree(error.empty())) error = parallel_->failure_text(error);
+    if (!error.empty()) tfx_fail(ctx, error.c_str());
+  }
+
+  // Collective: the monitor from global sums; snapshots and VTK files from the particles gathered
+  // on rank 0 when one is due (rank 0's clocks decide).
+  void write_outputs_parallel(double time, double dt, long nstep) {
+    const parallel::DemTotals totals = parallel_->totals(*solver_);
+    int due = 0;
+    if (parallel_->root()) {
+      due = snapshots_->clock().due(time, dt) ? 1 : 0;
+      for (const des::io::VtpSeries& series : vtp_->series()) due = due || series.clock().due(time, dt) ? 1 : 0;
+    }
+    MPI_Bcast(&due, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (due) parallel_->gather(solver_->particles(), gathered_);
+    if (!parallel_->root()) return;
+    if (due) {
+      snapshots_->maybe_write(gathered_, time, dt, nstep);
+      vtp_->maybe_write(gathered_, time, dt);
+    }
+    monitor_->set("particles", totals.particles);
+    monitor_->set("kinetic_energy", totals.kinetic_energy);
+    monitor_->set("max_overlap_over_diameter", 0.5 * totals.max_overlap_ratio);
+    monitor_->set("contacts", totals.contacts);
+    monitor_->set("escapes", 0.0);
+    monitor_->set("outflows", 0.0);
+    monitor_->write_row(time);
+  }
+
+
   // Snapshots and VTK files when their intervals say so; a monitor row every step.
   void write_outputs(double time, double dt, long nstep) {
     const des::ParticleStore& particles = solver_->particles();
@@ -249,7 +365,9 @@ class DemStep final : public StepStage {
   // The modules' usrN_des hooks and contact events, with ctx updated for them.
   class Hooks final : public des::DesHooks {
    public:
-    Hooks(tfx_context& ctx, StageServices& services, CfdDemLink* link) : ctx_(ctx), services_(services), link_(link) {}
+    Hooks(tfx_context& ctx, StageServices& services, CfdDemLink* link, parallel::DemParallel* parallel,
+          des::DemSolver* solver)
+        : ctx_(ctx), services_(services), link_(link), parallel_(parallel), solver_(solver) {}
     bool call(des::DesCallPoint point, double des_time, double dtsolid) override {
       ctx_.des_time = des_time;
       ctx_.dtsolid = dtsolid;
@@ -263,13 +381,17 @@ class DemStep final : public StepStage {
           return services_.call_hooks(&usr::Module::usr1_des);
         case des::DesCallPoint::Usr2:
           if (link_) link_->end_substep();
-          return services_.call_hooks(&usr::Module::usr2_des);
+          if (!services_.call_hooks(&usr::Module::usr2_des)) return false;
+          // Parallel: the ghosts' update (or the global rebuild) after every substep.
+          return !parallel_ || parallel_->after_substep(*solver_);
         case des::DesCallPoint::Usr3: return services_.call_hooks(&usr::Module::usr3_des);
       }
       return true;
     }
     bool wants_contact_events() const override { return services_.wants_contact_events(); }
-    bool acts_at(des::DesCallPoint) const override { return link_ != nullptr || services_.has_modules(); }
+    bool acts_at(des::DesCallPoint point) const override {
+      return link_ != nullptr || services_.has_modules() || (parallel_ && point == des::DesCallPoint::Usr2);
+    }
     bool contact_events(std::span<const tfx_contact_event> events) override {
       return services_.deliver_contact_events(events.data(), events.size());
     }
@@ -278,6 +400,8 @@ class DemStep final : public StepStage {
     tfx_context& ctx_;
     StageServices& services_;
     CfdDemLink* link_;
+    parallel::DemParallel* parallel_;
+    des::DemSolver* solver_;
   };
 
   std::shared_ptr<CfdDemLink> link_;
@@ -294,6 +418,11 @@ class DemStep final : public StepStage {
   std::unique_ptr<des::io::VtpOutput> vtp_;
   std::unique_ptr<des::io::MonitorCsv> monitor_;
   std::unique_ptr<des::PairLists> pair_lists_;
+  // Several ranks (else null): the decomposition, and rank 0's gathered particles for the outputs
+  // and the restart with the list built over them.
+  std::unique_ptr<parallel::DemParallel> parallel_;
+  des::ParticleStore gathered_;
+  std::unique_ptr<des::NeighborList> gathered_list_;
   tfx_context* ctx_ = nullptr;
   StageServices* services_ = nullptr;
 };

@@ -22,10 +22,13 @@ class RunLog {
   void write(LogLevel level, std::string_view message);
   // Console only, not the log file (the progress line).
   void progress(std::string_view line);
-  bool console_shows(LogLevel level) const { return level <= console_level_; }
+  bool console_shows(LogLevel level) const { return !quiet_ && level <= console_level_; }
+  // Ranks other than 0 of a parallel run: nothing on the console (and no file is opened).
+  void quiet() { quiet_ = true; }
 
  private:
   LogLevel console_level_;
+  bool quiet_ = false;
   std::ofstream file_;
 };
 

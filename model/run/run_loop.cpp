@@ -10,6 +10,7 @@
 
 #include "model/run/module_state.h"
 #include "model/run/module_table.h"
+#include "model/run/parallel_support.h"
 #include "model/run/restart_file.h"
 #include "model/run/run_validation.h"
 #include "model/run/usr_context.h"
@@ -89,10 +90,26 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
   const bool restart = deck.string("RUN_TYPE") == "RESTART_1";
   const std::filesystem::path restart_file = restart_path(options.run_dir, run_name);
   RunLog log(options.console_level);
+  // Several ranks: rank 0 writes the log and decides what the file system says (the others would
+  // see rank 0's new files); every decision that ends the run is taken on all ranks alike.
+  const WorldRanks world = world_ranks();
+  const bool root = world.rank == 0;
+  if (!root) log.quiet();
+  if (world.size > 1) {
+    const std::vector<std::string> blockers = parallel_blockers(deck);
+    if (!blockers.empty()) {
+      std::string text;
+      for (const std::string& b : blockers) text += "\n  " + b;
+      log.write(LogLevel::Error, "this case cannot run on " + std::to_string(world.size) +
+                                     " MPI ranks:" + text + "\nrun it on 1 rank (docs/parallel.md lists what is parallel)");
+      return 1;
+    }
+  }
 
   if (!restart) {
-    const std::vector<std::filesystem::path> previous = previous_outputs(options.run_dir, run_name);
-    if (!previous.empty()) {
+    const std::vector<std::filesystem::path> previous =
+        root ? previous_outputs(options.run_dir, run_name) : std::vector<std::filesystem::path>{};
+    if (value_of_rank0(previous.empty() ? 0 : 1) != 0) {
       std::string list;
       for (std::size_t i = 0; i < previous.size() && i < 5; ++i) list += " " + previous[i].filename().string();
       if (previous.size() > 5) list += " ... (" + std::to_string(previous.size()) + " files)";
@@ -118,12 +135,14 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
     }
   }
 
+  int log_opened = 1;
   try {
-    log.open_file(options.run_dir / (run_name + ".LOG"), restart);
+    if (root) log.open_file(options.run_dir / (run_name + ".LOG"), restart);
   } catch (const std::exception& e) {
     log.write(LogLevel::Error, e.what());
-    return 1;
+    log_opened = 0;
   }
+  if (value_of_rank0(log_opened) == 0) return 1;
   log.write(LogLevel::Status, std::string("TriboFIX ") + TRIBOFIX_VERSION + "  run " + run_name + "  " +
                                   (restart ? "RESTART_1 from t = " + sci(state.time) + " s, step " +
                                                  std::to_string(state.nstep)
@@ -155,6 +174,19 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
     return true;
   };
 
+  if (world.size > 1) {
+    // The modules act on particles (forces, charges, pair lists) of one rank's whole store.
+    std::string selected;
+    for (const usr::ModuleEntry& entry : builtin_modules())
+      if (entry.selected(&ctx)) selected += std::string(selected.empty() ? "" : ", ") + entry.name;
+    if (!selected.empty() || !extra_modules.empty()) {
+      log.write(LogLevel::Error, "this case cannot run on " + std::to_string(world.size) + " MPI ranks: the module(s) " +
+                                     (selected.empty() ? std::string("given by the caller") : selected) +
+                                     " (electrostatics, tribocharging, case plugins) are not parallel yet; run it on 1 "
+                                     "rank (docs/parallel.md lists what is parallel)");
+      return 1;
+    }
+  }
   std::vector<std::unique_ptr<usr::Module>> modules;
   for (const usr::ModuleEntry& entry : builtin_modules()) {
     if (!entry.selected(&ctx)) continue;
@@ -231,19 +263,23 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
   const std::filesystem::path stop_file = options.run_dir / kStopFileName;
 
   const auto save_restart = [&] {
+    // prepare_restart is collective in a parallel run (rank 0 gathers); rank 0 writes the file.
+    int written = 1;
     try {
       std::vector<const RestartSection*> parts{&module_state};
       for (const auto& stage : stages) {
         stage->prepare_restart();
         for (const RestartSection* section : stage->restart_sections()) parts.push_back(section);
       }
-      write_restart(restart_file, RunState{ctx.time, ctx.dt, ctx.nstep}, run_name, parts);
-      log.write(LogLevel::Info, "restart written at t = " + sci(ctx.time) + " s: " + restart_file.filename().string());
-      return true;
+      if (root) {
+        write_restart(restart_file, RunState{ctx.time, ctx.dt, ctx.nstep}, run_name, parts);
+        log.write(LogLevel::Info, "restart written at t = " + sci(ctx.time) + " s: " + restart_file.filename().string());
+      }
     } catch (const RestartError& e) {
       log.write(LogLevel::Error, e.what());
-      return false;
+      written = 0;
     }
+    return value_of_rank0(written) != 0;
   };
 
   try {
@@ -313,25 +349,41 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
         while (next_restart <= ctx.time * (1.0 + 1e-12)) next_restart += *res_dt;
       }
 
+      // Rank 0's answer counts on every rank (signals, the stop file and the clock differ).
+      int stop = 0;
       if (g_signal != 0) {
+        stop = 1;
+      } else {
+        std::error_code ec;
+        if (root && std::filesystem::exists(stop_file, ec)) {
+          std::filesystem::remove(stop_file, ec);
+          stop = 2;
+        } else if (ctx.stop_requested) {
+          stop = 3;
+        } else if (max_steps >= 0 && steps_this_run >= max_steps) {
+          stop = 4;
+        } else if (check_wallclock && seconds_since(wall_start) >= wallclock_budget) {
+          stop = 5;
+        }
+      }
+      stop = value_of_rank0(stop);
+      if (stop == 1) {
         stop_reason = std::string("signal ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") + " received";
         break;
       }
-      std::error_code ec;
-      if (std::filesystem::exists(stop_file, ec)) {
-        std::filesystem::remove(stop_file, ec);
+      if (stop == 2) {
         stop_reason = std::string(kStopFileName) + " found (and removed)";
         break;
       }
-      if (ctx.stop_requested) {
+      if (stop == 3) {
         stop_reason = "stop requested by a hook: " + ctx.stop_reason;
         break;
       }
-      if (max_steps >= 0 && steps_this_run >= max_steps) {
+      if (stop == 4) {
         stop_reason = "MAX_STEPS = " + std::to_string(max_steps) + " steps done";
         break;
       }
-      if (check_wallclock && seconds_since(wall_start) >= wallclock_budget) {
+      if (stop == 5) {
         stop_reason = "wall-clock limit BATCH_WALLCLOCK - TERM_BUFFER reached";
         break;
       }

@@ -41,3 +41,23 @@ foreach(ranks 1 4)
   set_tests_properties(parallel.particle_io.read_np2_file_np${ranks} PROPERTIES
     LABELS mpi PROCESSORS ${ranks} RESOURCE_LOCK mpi TIMEOUT 120 FIXTURES_REQUIRED pio_np2_file)
 endforeach()
+
+# The parallel DEM through the real executable (tests/parallel/cases/dem_pour): serial against
+# mpirun -np 1, 2, 4 on slabs, blocks and METIS; a 2 -> 1 rank restart; refusals. A plain
+# GoogleTest program that starts the runs itself (one ctest entry per group of tests).
+add_executable(test_dem_mpi test_dem_mpi.cpp)
+target_link_libraries(test_dem_mpi PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
+target_compile_definitions(test_dem_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                                TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(test_dem_mpi tribofix)
+foreach(group Pour Monitor Restart Unsupported)
+  if(group STREQUAL "Pour")
+    set(_filter "Layouts/DemMpiPour.*")
+  else()
+    set(_filter "DemMpi.*${group}*")
+  endif()
+  add_test(NAME parallel.dem_mpi.${group} COMMAND test_dem_mpi --gtest_filter=${_filter})
+  set_tests_properties(parallel.dem_mpi.${group} PROPERTIES
+    LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
+endforeach()

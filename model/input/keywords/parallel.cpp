@@ -8,12 +8,12 @@ namespace {
 constexpr const char* kPar = "parallel";
 
 // Why an accepted MFIX keyword has no effect here (shown with the warning).
-// The decomposition layer (model/parallel, docs/parallel.md) reads these, but the solver does
-// not run on more than one rank yet (model/run/main.cpp refuses): until it does, setting them
-// is an error rather than a silent no-op. The lead flips the status when the solver is wired.
+// NODESI/J/K and DOMAIN_DECOMPOSITION decompose the pure granular DEM on several ranks
+// (model/parallel/dem_parallel.h; a 1-rank run ignores them). The load-balance keywords are
+// read by model/parallel but not yet acted on by the solver: setting them is an error rather
+// than a silent no-op.
 constexpr const char* kNotWired =
-    "model/parallel reads it, but runs are serial until the solver is wired to the decomposition "
-    "(docs/parallel.md)";
+    "model/parallel reads it, but the parallel DEM does not re-balance yet (docs/parallel.md)";
 
 constexpr const char* kPartition =
     "TriboFIX partitions with NODESI/NODESJ/NODESK (or METIS); this MFIX tuning option has no "
@@ -25,22 +25,22 @@ const tfx_keyword_spec kTable[] = {
      .default_value = nullptr, .range = "[1,)", .allowed = "", .category = kPar,
      .doc = "MPI blocks in x (DOMAIN_DECOMPOSITION = 'CARTESIAN'); undefined = 1 (all three "
             "undefined: NODESJ = ranks); NODESI x NODESJ x NODESK must equal the number of ranks",
-     .status = TFX_KW_NOT_IMPLEMENTED, .note = kNotWired, .flags = 0, .accepted = nullptr},
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "NODESJ", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
      .default_value = nullptr, .range = "[1,)", .allowed = "", .category = kPar,
      .doc = "MPI blocks in y (DOMAIN_DECOMPOSITION = 'CARTESIAN'); undefined = 1 (all three "
             "undefined: NODESJ = ranks); NODESI x NODESJ x NODESK must equal the number of ranks",
-     .status = TFX_KW_NOT_IMPLEMENTED, .note = kNotWired, .flags = 0, .accepted = nullptr},
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "NODESK", .type = TFX_KW_INTEGER, .shape = "", .unit = "",
      .default_value = nullptr, .range = "[1,)", .allowed = "", .category = kPar,
      .doc = "MPI blocks in z (DOMAIN_DECOMPOSITION = 'CARTESIAN'); undefined = 1 (all three "
             "undefined: NODESJ = ranks); NODESI x NODESJ x NODESK must equal the number of ranks",
-     .status = TFX_KW_NOT_IMPLEMENTED, .note = kNotWired, .flags = 0, .accepted = nullptr},
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DOMAIN_DECOMPOSITION", .type = TFX_KW_STRING, .shape = "", .unit = "",
      .default_value = "'CARTESIAN'", .range = "", .allowed = "CARTESIAN|METIS", .category = kPar,
      .doc = "How cells are split among MPI ranks: CARTESIAN = NODESI x NODESJ x NODESK blocks, "
             "METIS = k-way on the cell graph balancing fluid cells and particles (TriboFIX)",
-     .status = TFX_KW_NOT_IMPLEMENTED, .note = kNotWired, .flags = 0, .accepted = nullptr},
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DLB_IMBALANCE", .type = TFX_KW_REAL, .shape = "", .unit = "1",
      .default_value = "1.2", .range = "[1,)", .allowed = "", .category = kPar,
      .doc = "Re-partition (METIS) at a DLB_DT check when max/mean particles per rank exceeds this "

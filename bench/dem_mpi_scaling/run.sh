@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Strong scaling of the parallel DEM through the executable: the 10^5-particle bed of mfix.dat
+# (here) run serially, then at 2 ranks on NODESJ slabs and on METIS, timed; writes
+# bench/results/dem_mpi_scaling.{json,md} with the cost per substep, speed-ups, efficiencies,
+# whole-run times and the particles-per-rank imbalance (max/mean) logged at every restart write.
+#
+#   bench/dem_mpi_scaling/run.sh [TRIBOFIX_EXE]   (default: build-dem-mpi/tribofix of this tree)
+#
+# Needs 2 free cores for a meaningful number: the load average at the start is recorded.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+exe="${1:-$root/build-dem-mpi/tribofix}"
+mpirun="${MPIRUN:-mpirun}"
+work="$(mktemp -d /tmp/tribofix_dem_mpi_scaling.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+load="$(cut -d' ' -f1 /proc/loadavg)"
+
+run() {  # run NAME RANKS [overrides...]
+  local name=$1 ranks=$2
+  shift 2
+  mkdir -p "$work/$name"
+  cp "$here/mfix.dat" "$work/$name/"
+  local start end
+  start=$(date +%s.%N)
+  if [ "$ranks" = 0 ]; then
+    (cd "$work/$name" && "$exe" -f mfix.dat "$@" > output.txt 2>&1)
+  else
+    (cd "$work/$name" && "$mpirun" --allow-run-as-root --oversubscribe -np "$ranks" "$exe" -f mfix.dat "$@" \
+       > output.txt 2>&1)
+  fi
+  end=$(date +%s.%N)
+  echo "$name $(echo "$end - $start" | bc)" >> "$work/times.txt"
+  echo "$name: $(echo "$end - $start" | bc) s"
+}
+
+# Per layout: two short runs without restarts (TSTOP = 0.2 ms and 2 ms; their difference is the
+# cost of the substeps alone, without seeding, start-up and output), then the full case with a
+# restart every 0.5 ms (the imbalance is logged at each restart write).
+for spec in "serial 0" "np2_nodesj 2 NODESJ=2" "np2_metis 2 DOMAIN_DECOMPOSITION=METIS"; do
+  set -- $spec
+  name=$1 ranks=$2
+  shift 2
+  run "${name}_short" "$ranks" "$@" TSTOP=2.0E-4 RES_DT=1
+  run "${name}_long" "$ranks" "$@" TSTOP=2.0E-3 RES_DT=1
+  run "$name" "$ranks" "$@"
+done
+
+/usr/bin/python3 - "$work" "$root/bench/results" "$load" <<'PY'
+import json, re, sys, pathlib, platform
+work, out, load = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), float(sys.argv[3])
+times = dict(line.split() for line in (work / "times.txt").read_text().splitlines())
+def particles(name):
+    m = re.search(r"DEM: (\d+) particles, DTSOLID = ([0-9.E+-]+)", (work / name / "BED.LOG").read_text())
+    return int(m.group(1)), float(m.group(2))
+def imbalance(name):
+    rows = re.findall(r"particles per rank min (\d+) max (\d+) mean ([0-9.]+), imbalance max/mean ([0-9.]+)",
+                      (work / name / "BED.LOG").read_text())
+    return [{"min": int(a), "max": int(b), "mean": float(c), "imbalance": float(d)} for a, b, c, d in rows]
+n, dtsolid = particles("serial")
+substeps = lambda tstop: round(tstop / dtsolid + 0.5)
+steps = substeps(2.0e-3) - substeps(2.0e-4)
+per_substep = {name: (float(times[name + "_long"]) - float(times[name + "_short"])) / steps
+               for name in ("serial", "np2_nodesj", "np2_metis")}
+serial, serial_step = float(times["serial"]), per_substep["serial"]
+result = {"case": "bench/dem_mpi_scaling/mfix.dat", "particles": n, "dtsolid_s": dtsolid,
+          "load_average_at_start": load, "machine": platform.machine(), "runs": []}
+for name, ranks in (("serial", 1), ("np2_nodesj", 2), ("np2_metis", 2)):
+    t, step = float(times[name]), per_substep[name]
+    result["runs"].append({"name": name, "ranks": ranks, "wall_s": t, "speedup_whole_run": serial / t,
+                           "substep_ms": 1e3 * step, "speedup_substeps": serial_step / step,
+                           "efficiency_substeps": serial_step / step / ranks,
+                           "imbalance_at_restart_writes": imbalance(name) if ranks > 1 else []})
+(out / "dem_mpi_scaling.json").write_text(json.dumps(result, indent=2) + "\n")
+lines = ["# Parallel DEM strong scaling (bench/dem_mpi_scaling/run.sh)", "",
+         f"{n} particles, DTSOLID = {dtsolid:.4E} s. Substep cost: the wall-time difference of runs to 2 ms and to "
+         f"0.2 ms without restarts, over the {steps} substeps between. Whole run: to 2 ms with a restart every 0.5 ms "
+         f"(seeding, start-up, gathers on rank 0 included). Load average at the start: {load} on 2 cores "
+         "(shared machine: MPI waits for a descheduled peer).", "",
+         "| run | ranks | ms per substep | speed-up (substeps) | efficiency | whole run s | speed-up (whole run) | imbalance max/mean at the restart writes |",
+         "|---|---|---|---|---|---|---|---|"]
+for r in result["runs"]:
+    imb = ", ".join(f'{x["imbalance"]:.2f}' for x in r["imbalance_at_restart_writes"]) or "-"
+    lines.append(f'| {r["name"]} | {r["ranks"]} | {r["substep_ms"]:.2f} | {r["speedup_substeps"]:.2f} | '
+                 f'{100 * r["efficiency_substeps"]:.0f} % | {r["wall_s"]:.1f} | {r["speedup_whole_run"]:.2f} | {imb} |')
+(out / "dem_mpi_scaling.md").write_text("\n".join(lines) + "\n")
+print("\n".join(lines))
+PY

@@ -1,0 +1,509 @@
+#include "model/parallel/dem_parallel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <stdexcept>
+
+#include "model/input/diagnostics.h"
+#include "model/parallel/decomposition_settings.h"
+#include "model/parallel/load_balance.h"
+#include "model/parallel/metis_partition.h"
+#include "model/parallel/mpi_util.h"
+
+namespace tribofix::parallel {
+namespace {
+
+constexpr std::size_t kEntryWidth = 7;  // lo id, hi id, spring x3, state x2 (ids < 2^32: exact in a double)
+
+std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  const auto ua = static_cast<std::uint64_t>(std::min(a, b));
+  const auto ub = static_cast<std::uint64_t>(std::max(a, b));
+  return (ua << 32) | ub;
+}
+
+// Collective: buffers[r] goes to rank r; the received values in source-rank order.
+std::vector<double> alltoallv(MPI_Comm comm, const std::vector<std::vector<double>>& buffers) {
+  const int size = comm_size(comm);
+  std::vector<int> send_counts(static_cast<std::size_t>(size)), recv_counts(static_cast<std::size_t>(size));
+  std::vector<int> send_offsets(static_cast<std::size_t>(size)), recv_offsets(static_cast<std::size_t>(size));
+  std::vector<double> send;
+  for (int r = 0; r < size; ++r) {
+    send_offsets[static_cast<std::size_t>(r)] = static_cast<int>(send.size());
+    send_counts[static_cast<std::size_t>(r)] = static_cast<int>(buffers[static_cast<std::size_t>(r)].size());
+    send.insert(send.end(), buffers[static_cast<std::size_t>(r)].begin(), buffers[static_cast<std::size_t>(r)].end());
+  }
+  mpi_check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm), "MPI_Alltoall");
+  int total = 0;
+  for (int r = 0; r < size; ++r) {
+    recv_offsets[static_cast<std::size_t>(r)] = total;
+    total += recv_counts[static_cast<std::size_t>(r)];
+  }
+  std::vector<double> recv(static_cast<std::size_t>(total));
+  mpi_check(MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), MPI_DOUBLE, recv.data(),
+                          recv_counts.data(), recv_offsets.data(), MPI_DOUBLE, comm),
+            "MPI_Alltoallv");
+  return recv;
+}
+
+std::vector<PairHistory> unpack(const std::vector<double>& values) {
+  std::vector<PairHistory> out(values.size() / kEntryWidth);
+  for (std::size_t e = 0; e < out.size(); ++e) {
+    const double* v = values.data() + e * kEntryWidth;
+    out[e].lo = static_cast<std::int64_t>(v[0]);
+    out[e].hi = static_cast<std::int64_t>(v[1]);
+    std::copy(v + 2, v + kEntryWidth, out[e].values.begin());
+  }
+  return out;
+}
+
+void pack(const PairHistory& h, std::vector<double>& out) {
+  out.push_back(static_cast<double>(h.lo));
+  out.push_back(static_cast<double>(h.hi));
+  out.insert(out.end(), h.values.begin(), h.values.end());
+}
+
+double largest_radius(MPI_Comm comm, const des::ParticleStore& store) {
+  const double* r = store.real(des::Real::Radius);
+  double local = 0.0;
+  for (std::size_t i = 0; i < store.size(); ++i) local = std::max(local, r[i]);
+  double global = 0.0;
+  mpi_check(MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, comm), "MPI_Allreduce");
+  return global;
+}
+
+}  // namespace
+
+DemParallel::DemParallel(MPI_Comm comm, const input::Deck& deck, const std::string& input_file,
+                         const des::DemSolver& solver) {
+  mpi_check(MPI_Comm_dup(comm, &comm_), "MPI_Comm_dup");
+  rank_ = comm_rank(comm_);
+  size_ = comm_size(comm_);
+  const double r_max = largest_radius(comm_, solver.particles());
+  skin_ = solver.settings().skin;
+  cutoff_ = 2.0 * r_max + skin_;
+  distance_ = cutoff_;
+
+  const des::Domain& domain = solver.domain();
+  geometry::Box box;
+  box.lo = domain.lo;
+  box.hi = domain.hi;
+  const bool two_d = deck.logical("NO_K");
+  std::array<int, 3> cells{1, 1, 1};
+  if (deck.defined("IMAX") && deck.defined("JMAX")) {
+    cells[0] = static_cast<int>(deck.integer("IMAX"));
+    cells[1] = static_cast<int>(deck.integer("JMAX"));
+    cells[2] = two_d || !deck.defined("KMAX") ? 1 : static_cast<int>(deck.integer("KMAX"));
+  } else {
+    // No fluid grid: cells of 4 diameters, fine enough to cut a bed into slabs or METIS parts,
+    // coarse enough that the owner map and the ghost test stay cheap.
+    const double width = 8.0 * r_max;
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (a == 2 && two_d) break;
+      const double n = std::floor((box.hi[a] - box.lo[a]) / width);
+      cells[a] = static_cast<int>(std::clamp(n, 1.0, 4096.0));
+    }
+  }
+  grid_ = grid::CartesianGrid(box, cells, two_d);
+
+  input::Diagnostics diagnostics;
+  const std::optional<DecompositionSettings> settings = read_decomposition(deck, size_, cells, diagnostics);
+  if (!settings) {
+    std::string text;
+    for (const input::Diagnostic& d : diagnostics.all()) text += (text.empty() ? "" : "\n") + d.format();
+    throw std::runtime_error(text.empty() ? input_file + ": the domain decomposition is invalid" : text);
+  }
+  if (settings->method == DecompositionMethod::Metis) {
+    // No gas: one constraint (ncon = 1), 100 per particle + 1 per cell, so the particles are
+    // balanced and the empty cells still count a little (a map of a box without particles is
+    // then an even cell split).
+    std::vector<std::int64_t> counts(grid_.cell_count(), 1);
+    const des::ParticleStore& p = solver.particles();
+    const double *x = p.real(des::Real::X), *y = p.real(des::Real::Y), *z = p.real(des::Real::Z);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const grid::CellIndex c = grid_.cell_of({x[i], y[i], z[i]});
+      counts[grid_.cell(c.i, c.j, c.k)] += 100;
+    }
+    map_ = metis_map(comm_, cells, counts, {});
+    method_ = "METIS (particle weights)";
+  } else {
+    map_ = OwnershipMap::cartesian(cells, settings->nodes);
+    method_ = "NODESI x NODESJ x NODESK = " + std::to_string(settings->nodes[0]) + " x " +
+              std::to_string(settings->nodes[1]) + " x " + std::to_string(settings->nodes[2]);
+  }
+  for (des::Real c : {des::Real::X, des::Real::Y, des::Real::Z, des::Real::VX, des::Real::VY, des::Real::VZ,
+                      des::Real::WX, des::Real::WY, des::Real::WZ})
+    refresh_columns_.reals.push_back(static_cast<std::size_t>(c));
+}
+
+DemParallel::~DemParallel() {
+  if (comm_ != MPI_COMM_NULL) {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (!finalized) MPI_Comm_free(&comm_);
+  }
+}
+
+std::string DemParallel::describe() const {
+  const std::array<int, 3> c = map_.cells();
+  char line[300];
+  std::snprintf(line, sizeof line,
+                "parallel DEM: %d ranks, %s on %d x %d x %d ownership cells, ghosts within %.4E m (2 r_max + skin)",
+                size_, method_.c_str(), c[0], c[1], c[2], distance_);
+  return line;
+}
+
+void DemParallel::start(des::DemSolver& solver) {
+  des::ParticleStore& store = solver.particles();
+  // Every rank holds every particle here: the history of the full list covers every pair.
+  const std::vector<PairHistory> history = local_history(solver, false);
+  const std::vector<int> owners = particle_owners(map_, grid_, store, store.size());
+  std::vector<std::uint8_t> foreign(store.size());
+  for (std::size_t i = 0; i < store.size(); ++i) foreign[i] = owners[i] != rank_ ? 1 : 0;
+  store.remove_flagged(foreign);
+  // The list must not re-sort: the ghost rows follow the owned ones (sort_owned keeps locality).
+  solver.neighbors().set_sort_interval(0);
+  build_ghosts_and_list(solver);
+  apply_history(solver.neighbors(), store, solver.spring_payload(), solver.state_payload(), history,
+                ghosts_->owned());
+}
+
+void DemParallel::sort_owned(des::ParticleStore& store) const {
+  const std::size_t n = store.size();
+  if (n < 2) return;
+  std::array<double, 3> lo{}, inv{};
+  std::array<std::size_t, 3> cells{};
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t ua = static_cast<std::size_t>(a);
+    lo[ua] = grid_.face_position(a, 0);
+    const double length = grid_.face_position(a, grid_.cells(a)) - lo[ua];
+    cells[ua] = static_cast<std::size_t>(std::clamp(std::floor(length / cutoff_), 1.0, 1e6));
+    inv[ua] = static_cast<double>(cells[ua]) / length;
+  }
+  const double* c[3] = {store.real(des::Real::X), store.real(des::Real::Y), store.real(des::Real::Z)};
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t k[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double t = (c[a][i] - lo[a]) * inv[a];
+      k[a] = !(t >= 0.0) ? 0 : std::min(cells[a] - 1, static_cast<std::size_t>(t));
+    }
+    key[i] = k[0] + cells[0] * (k[1] + cells[1] * k[2]);
+  }
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  store.permute(order);
+}
+
+void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
+  des::ParticleStore& store = solver.particles();
+  sort_owned(store);
+  ghosts_ = std::make_unique<GhostParticles>(comm_, map_, grid_, store, distance_);
+  setup_exchange();
+  solver.neighbors().build(store, solver.domain().search_box());
+  const std::size_t owned = ghosts_->owned();
+  const double *x = store.real(des::Real::X), *y = store.real(des::Real::Y), *z = store.real(des::Real::Z);
+  x0_.assign(x, x + owned);
+  y0_.assign(y, y + owned);
+  z0_.assign(z, z + owned);
+  ++rebuilds_;
+}
+
+std::vector<PairHistory> DemParallel::local_history(des::DemSolver& solver, bool owned_only) const {
+  des::NeighborList& list = solver.neighbors();
+  const des::ParticleStore& store = solver.particles();
+  const std::size_t owned = ghosts_ ? ghosts_->owned() : store.size();
+  const auto offsets = list.offsets();
+  const auto partners = list.partners();
+  const double* spring = list.payload(solver.spring_payload());
+  const double* state = list.payload(solver.state_payload());
+  const std::int64_t* id = store.integer(des::Int::Id);
+  std::vector<PairHistory> out;
+  const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
+      const std::size_t j = partners[s];
+      if (owned_only && i >= owned && j >= owned) continue;
+      const double* sp = spring + 3 * static_cast<std::size_t>(s);
+      const double* st = state + 2 * static_cast<std::size_t>(s);
+      if (sp[0] == 0.0 && sp[1] == 0.0 && sp[2] == 0.0 && st[0] == 0.0 && st[1] == 0.0) continue;
+      PairHistory h;
+      const bool forward = id[i] < id[j];
+      h.lo = forward ? id[i] : id[j];
+      h.hi = forward ? id[j] : id[i];
+      const double sign = forward ? 1.0 : -1.0;
+      h.values = {sign * sp[0], sign * sp[1], sign * sp[2], st[0], st[1]};
+      out.push_back(h);
+    }
+  return out;
+}
+
+void DemParallel::apply_history(des::NeighborList& list, const des::ParticleStore& store, std::size_t spring_handle,
+                                std::size_t state_handle, const std::vector<PairHistory>& entries, std::size_t owned) {
+  std::unordered_map<std::uint64_t, std::size_t> index;
+  index.reserve(2 * entries.size());
+  for (std::size_t e = 0; e < entries.size(); ++e) index.emplace(pair_key(entries[e].lo, entries[e].hi), e);
+  const auto offsets = list.offsets();
+  const auto partners = list.partners();
+  double* spring = list.payload(spring_handle);
+  double* state = list.payload(state_handle);
+  const std::int64_t* id = store.integer(des::Int::Id);
+  const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
+      const std::size_t j = partners[s];
+      if (i >= owned && j >= owned) continue;  // a pair of two ghosts: nobody uses its history
+      double* sp = spring + 3 * static_cast<std::size_t>(s);
+      double* st = state + 2 * static_cast<std::size_t>(s);
+      const auto found = index.find(pair_key(id[i], id[j]));
+      if (found == index.end()) {
+        sp[0] = sp[1] = sp[2] = st[0] = st[1] = 0.0;
+        continue;
+      }
+      const PairHistory& h = entries[found->second];
+      const double sign = id[i] < id[j] ? 1.0 : -1.0;
+      sp[0] = sign * h.values[0];
+      sp[1] = sign * h.values[1];
+      sp[2] = sign * h.values[2];
+      st[0] = h.values[3];
+      st[1] = h.values[4];
+    }
+}
+
+void DemParallel::rebuild(des::DemSolver& solver) {
+  des::ParticleStore& store = solver.particles();
+  const std::size_t owned = ghosts_->owned();
+  // The history of every pair with an owned particle goes to the new owner of that particle.
+  const std::vector<int> owners = particle_owners(map_, grid_, store, owned);
+  std::vector<std::vector<double>> outgoing(static_cast<std::size_t>(size_));
+  {
+    des::NeighborList& list = solver.neighbors();
+    const auto offsets = list.offsets();
+    const auto partners = list.partners();
+    const double* spring = list.payload(solver.spring_payload());
+    const double* state = list.payload(solver.state_payload());
+    const std::int64_t* id = store.integer(des::Int::Id);
+    const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
+    for (std::size_t i = 0; i < rows; ++i)
+      for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
+        const std::size_t j = partners[s];
+        if (i >= owned && j >= owned) continue;
+        const double* sp = spring + 3 * static_cast<std::size_t>(s);
+        const double* st = state + 2 * static_cast<std::size_t>(s);
+        if (sp[0] == 0.0 && sp[1] == 0.0 && sp[2] == 0.0 && st[0] == 0.0 && st[1] == 0.0) continue;
+        PairHistory h;
+        const bool forward = id[i] < id[j];
+        h.lo = forward ? id[i] : id[j];
+        h.hi = forward ? id[j] : id[i];
+        const double sign = forward ? 1.0 : -1.0;
+        h.values = {sign * sp[0], sign * sp[1], sign * sp[2], st[0], st[1]};
+        const int to_i = i < owned ? owners[i] : -1;
+        const int to_j = j < owned ? owners[j] : -1;
+        if (to_i >= 0) pack(h, outgoing[static_cast<std::size_t>(to_i)]);
+        if (to_j >= 0 && to_j != to_i) pack(h, outgoing[static_cast<std::size_t>(to_j)]);
+      }
+  }
+  const std::vector<PairHistory> incoming = unpack(alltoallv(comm_, outgoing));
+  ghosts_->drop(store);
+  const MigrationCounts moved = migrate_particles(comm_, map_, grid_, store);
+  migrated_ += static_cast<long>(moved.sent);
+  build_ghosts_and_list(solver);
+  apply_history(solver.neighbors(), store, solver.spring_payload(), solver.state_payload(), incoming,
+                ghosts_->owned());
+}
+
+namespace {
+constexpr int kMismatch = 1, kDisplaced = 2, kFailed = 4;  // exchange() flag bits
+constexpr std::size_t kRefreshWidth = 9;                   // x, v, omega
+}  // namespace
+
+void DemParallel::setup_exchange() {
+  const auto ranks = static_cast<std::size_t>(size_);
+  const std::vector<std::vector<std::size_t>>& rows = ghosts_->sent_rows();
+  std::vector<int> sent(ranks), held(ranks);
+  for (std::size_t r = 0; r < ranks; ++r) sent[r] = static_cast<int>(rows[r].size());
+  mpi_check(MPI_Alltoall(sent.data(), 1, MPI_INT, held.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
+  send_counts_.assign(ranks, 0);
+  recv_counts_.assign(ranks, 0);
+  send_offsets_.assign(ranks, 0);
+  recv_offsets_.assign(ranks, 0);
+  int send_total = 0, recv_total = 0;
+  std::size_t ghosts = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    send_counts_[r] = 1 + static_cast<int>(kRefreshWidth) * sent[r];
+    recv_counts_[r] = 1 + static_cast<int>(kRefreshWidth) * held[r];
+    send_offsets_[r] = send_total;
+    recv_offsets_[r] = recv_total;
+    send_total += send_counts_[r];
+    recv_total += recv_counts_[r];
+    ghosts += static_cast<std::size_t>(held[r]);
+  }
+  if (ghosts != ghosts_->ghosts())
+    throw std::runtime_error("parallel DEM: the ghost counts per source do not add up to the ghost rows");
+  send_buffer_.assign(static_cast<std::size_t>(send_total), 0.0);
+  recv_buffer_.assign(static_cast<std::size_t>(recv_total), 0.0);
+}
+
+int DemParallel::exchange(const des::ParticleStore* store, int flags) {
+  const auto ranks = static_cast<std::size_t>(size_);
+  const std::vector<std::vector<std::size_t>>& rows = ghosts_->sent_rows();
+  const double* column[kRefreshWidth] = {};
+  if (store)
+    for (std::size_t c = 0; c < kRefreshWidth; ++c) column[c] = store->column(refresh_columns_.reals[c]);
+  for (std::size_t r = 0; r < ranks; ++r) {
+    double* out = send_buffer_.data() + send_offsets_[r];
+    *out++ = static_cast<double>(flags);
+    if (!store) continue;  // the peers get stale values they will not use (they stop)
+    for (std::size_t row : rows[r])
+      for (std::size_t c = 0; c < kRefreshWidth; ++c) *out++ = column[c][row];
+  }
+  mpi_check(MPI_Alltoallv(send_buffer_.data(), send_counts_.data(), send_offsets_.data(), MPI_DOUBLE,
+                          recv_buffer_.data(), recv_counts_.data(), recv_offsets_.data(), MPI_DOUBLE, comm_),
+            "MPI_Alltoallv");
+  int all = 0;
+  for (std::size_t r = 0; r < ranks; ++r) all |= static_cast<int>(recv_buffer_[static_cast<std::size_t>(recv_offsets_[r])]);
+  return all;
+}
+
+bool DemParallel::after_substep(des::DemSolver& solver) {
+  des::ParticleStore& store = solver.particles();
+  const std::size_t owned = ghosts_->owned();
+  int flags = store.size() != owned + ghosts_->ghosts() ? kMismatch : 0;
+  if (!flags) {
+    const double limit = 0.25 * skin_ * skin_;  // NeighborList's rule: moved more than skin / 2
+    const double *x = store.real(des::Real::X), *y = store.real(des::Real::Y), *z = store.real(des::Real::Z);
+    double beyond = 0.0;
+    for (std::size_t i = 0; i < owned; ++i) {
+      const double dx = x[i] - x0_[i], dy = y[i] - y0_[i], dz = z[i] - z0_[i];
+      beyond += dx * dx + dy * dy + dz * dz > limit ? 1.0 : 0.0;
+    }
+    if (beyond != 0.0) flags = kDisplaced;
+  }
+  const int all = exchange((flags & kMismatch) == 0 ? &store : nullptr, flags);
+  if (all & kFailed) {  // a peer's solver failed in this substep (its agree() met this call)
+    collective_failure_ = true;
+    return false;
+  }
+  if (all & kMismatch) {
+    collective_failure_ = true;
+    failure_ = "particles left the domain (an escape or an outlet) in a parallel run: removing particles is not "
+               "parallel yet; run this case on 1 rank";
+    return false;
+  }
+  if (all & kDisplaced) {
+    rebuild(solver);
+    return true;
+  }
+  // The ghost rows follow the owned ones, grouped by source rank in rank order (GhostParticles).
+  double* column[kRefreshWidth];
+  for (std::size_t c = 0; c < kRefreshWidth; ++c) column[c] = store.column(refresh_columns_.reals[c]);
+  std::size_t row = owned;
+  for (std::size_t r = 0; r < static_cast<std::size_t>(size_); ++r) {
+    const double* in = recv_buffer_.data() + recv_offsets_[r] + 1;
+    const std::size_t count = static_cast<std::size_t>(recv_counts_[r] - 1) / kRefreshWidth;
+    for (std::size_t k = 0; k < count; ++k, ++row)
+      for (std::size_t c = 0; c < kRefreshWidth; ++c) column[c][row] = *in++;
+  }
+  return true;
+}
+
+bool DemParallel::agree(bool ok) {
+  // The same collective as after_substep's, so a rank that stopped inside its substeps meets
+  // the others there.
+  return (exchange(nullptr, ok ? 0 : kFailed) & kFailed) == 0;
+}
+
+std::string DemParallel::failure_text(const std::string& mine) {
+  int candidate = mine.empty() ? size_ : rank_;
+  int root = size_;
+  mpi_check(MPI_Allreduce(&candidate, &root, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce");
+  if (root == size_) return "a rank stopped without a message";
+  long length = root == rank_ ? static_cast<long>(mine.size()) : 0;
+  mpi_check(MPI_Bcast(&length, 1, MPI_LONG, root, comm_), "MPI_Bcast");
+  std::string text = root == rank_ ? mine : std::string(static_cast<std::size_t>(length), ' ');
+  mpi_check(MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, root, comm_), "MPI_Bcast");
+  return root == 0 ? text : "rank " + std::to_string(root) + ": " + text;
+}
+
+std::string DemParallel::summary() const {
+  const LoadReport load = gather_load(comm_, static_cast<std::int64_t>(ghosts_->owned()));
+  const std::int64_t migrated = sum_over_ranks(comm_, migrated_);
+  const std::int64_t ghosts = sum_over_ranks(comm_, static_cast<std::int64_t>(ghosts_->ghosts()));
+  return "parallel DEM: " + format_load(load) + "; " + std::to_string(ghosts) + " ghost copies; " +
+         std::to_string(rebuilds_) + " global rebuilds and " + std::to_string(migrated) +
+         " migrations since the start";
+}
+
+DemTotals DemParallel::totals(const des::DemSolver& solver) const {
+  const des::ParticleStore& p = solver.particles();
+  const std::size_t owned = ghosts_->owned();
+  const double *vx = p.real(des::Real::VX), *vy = p.real(des::Real::VY), *vz = p.real(des::Real::VZ);
+  const double *wx = p.real(des::Real::WX), *wy = p.real(des::Real::WY), *wz = p.real(des::Real::WZ);
+  const double *m = p.real(des::Real::Mass), *inv_i = p.real(des::Real::InverseInertia);
+  double local[4] = {static_cast<double>(owned), 0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < owned; ++i) {
+    local[1] += m[i];
+    local[2] += 0.5 * m[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
+                0.5 / inv_i[i] * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]);
+  }
+  // Contacts as the serial DemStats counts them: touching pairs (each once: by the owner of the
+  // lower id) and wall contacts (per axis) of the last substep.
+  const des::NeighborList& list = const_cast<des::DemSolver&>(solver).neighbors();
+  const auto offsets = list.offsets();
+  const auto partners = list.partners();
+  const double* state = const_cast<des::NeighborList&>(list).payload(solver.state_payload());
+  const std::int64_t* id = p.integer(des::Int::Id);
+  double contacts = 0.0;
+  const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
+      if (state[2 * static_cast<std::size_t>(s)] == 0.0) continue;
+      const std::size_t j = partners[s];
+      const std::size_t lower = id[i] < id[j] ? i : j;
+      if (lower < owned) contacts += 1.0;
+    }
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::optional<std::size_t> column = p.find_column(des::wall_state_column(axis));
+    if (!column) continue;
+    const double* st = p.column(*column);
+    for (std::size_t i = 0; i < owned; ++i) contacts += st[i] != 0.0 ? 1.0 : 0.0;
+  }
+  local[3] = contacts;
+  double sums[4] = {0, 0, 0, 0};
+  mpi_check(MPI_Allreduce(local, sums, 4, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+  double max_local = solver.stats().max_overlap_ratio, max_global = 0.0;
+  mpi_check(MPI_Allreduce(&max_local, &max_global, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  DemTotals t;
+  t.particles = sums[0];
+  t.mass = sums[1];
+  t.kinetic_energy = sums[2];
+  t.contacts = sums[3];
+  t.max_overlap_ratio = max_global;
+  return t;
+}
+
+void DemParallel::gather(const des::ParticleStore& store, des::ParticleStore& into) const {
+  const std::size_t owned = ghosts_->owned();
+  std::vector<std::vector<std::size_t>> rows_to(static_cast<std::size_t>(size_));
+  rows_to[0].resize(owned);
+  std::iota(rows_to[0].begin(), rows_to[0].end(), std::size_t{0});
+  const ColumnSelection all = ColumnSelection::all(store);
+  const ReceivedRows received = exchange_rows(comm_, store, all, rows_to);
+  std::int64_t next_local = store.next_id(), next = 0;
+  mpi_check(MPI_Allreduce(&next_local, &next, 1, MPI_INT64_T, MPI_MAX, comm_), "MPI_Allreduce");
+  if (rank_ != 0) return;
+  into = store;
+  into.resize(received.rows);
+  write_rows(into, all, received, 0);
+  into.set_next_id(next);
+}
+
+std::vector<PairHistory> DemParallel::gather_history(const des::DemSolver& solver) const {
+  std::vector<std::vector<double>> outgoing(static_cast<std::size_t>(size_));
+  for (const PairHistory& h : local_history(const_cast<des::DemSolver&>(solver), true)) pack(h, outgoing[0]);
+  return unpack(alltoallv(comm_, outgoing));
+}
+
+}  // namespace tribofix::parallel

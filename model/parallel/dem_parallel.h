@@ -1,0 +1,143 @@
+// The DEM on several MPI ranks (issue 7 item 3, docs/parallel.md "The DEM on N ranks"): drives
+// des::DemSolver with the decomposition layer without changing the serial sweep.
+//
+// Each rank's solver store holds its owned particles (rows [0, owned)) followed by ghost copies
+// of every foreign particle within D = 2 r_max + skin of one of its cells (the neighbour list's
+// cut-off). Every rank computes every pair of its list; its owned particles therefore get the
+// complete contact force (a partner of an owned particle that can touch it before the next
+// rebuild is a ghost here, see below), and the ghosts' forces and integration are thrown away:
+// the ghosts' x, v, omega are overwritten from their owners after every substep (refresh). A
+// cross-rank pair is thus computed on both ranks, each applying its own particle's half: the
+// issue asks for once per pair; this is the remaining gap (docs/parallel.md).
+//
+// One message per substep: an MPI_Alltoallv carries every rank's flags (moved beyond skin/2,
+// lost rows, failed) together with the ghost update, so the decision and the refresh cost one
+// collective (DemParallel::exchange).
+//
+// Global rebuilds. After a substep, when any owned particle on any rank moved more than skin/2
+// since the last global rebuild (the neighbour list's own rule, so the list never rebuilds on
+// its own in between), all ranks: collect the contact history of the pairs that involve an owned
+// particle, drop the ghosts, migrate particles to the owner of their cell, send each history
+// entry to the new owner of each owned particle of the pair, sort the owned particles by cell,
+// build the ghosts, rebuild the list and overwrite the history of every pair with an owned
+// particle from the entries. Between rebuilds every particle moves less than skin/2, so a pair
+// (i owned, j) that touches before the next rebuild was closer than r_i + r_j + skin at it, and
+// j is within 2 r_max + skin of i's cell: j is held here and the pair is in the list.
+//
+// History entries carry the tangential spring oriented from the lower id to the higher (the
+// sweep's spring is relative to the pair's first row; ranks hold the two rows in either order).
+#pragma once
+
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "des/dem_solver.h"
+#include "model/grid/cartesian_grid.h"
+#include "model/input/deck.h"
+#include "model/parallel/ownership_map.h"
+#include "model/parallel/particle_migration.h"
+
+namespace tribofix::parallel {
+
+// Contact history of one pair: ids (lower first), spring (3, oriented lower -> higher), state (2).
+struct PairHistory {
+  std::int64_t lo = 0, hi = 0;
+  std::array<double, 5> values{};
+};
+
+struct DemTotals {
+  double particles = 0.0;       // owned, summed
+  double mass = 0.0;            // kg
+  double kinetic_energy = 0.0;  // J, translational + rotational
+  double contacts = 0.0;        // pair (each once) + wall contacts of the last substep
+  double max_overlap_ratio = 0.0;
+};
+
+class DemParallel {
+ public:
+  // Collective. The ownership grid is IMAX x JMAX x KMAX when IMAX and JMAX are given, else the
+  // DEM box cut into cells of 4 largest diameters (at least 1 per axis). Throws
+  // std::runtime_error (same message on every rank) for a bad decomposition.
+  DemParallel(MPI_Comm comm, const input::Deck& deck, const std::string& input_file, const des::DemSolver& solver);
+  ~DemParallel();
+  DemParallel(const DemParallel&) = delete;
+  DemParallel& operator=(const DemParallel&) = delete;
+
+  int rank() const { return rank_; }
+  int ranks() const { return size_; }
+  bool root() const { return rank_ == 0; }
+  const OwnershipMap& map() const { return map_; }
+  std::string describe() const;
+
+  // Collective, once after solver.prepare() (and the serial restart's history applied): every
+  // rank holds the same particles; keeps the owned ones, builds the ghosts and the list, and
+  // keeps the contact history of the full list (a restart's) for the owned pairs.
+  void start(des::DemSolver& solver);
+  // Collective, after every substep (the usr2_des point): refresh or global rebuild. False when
+  // the run must stop (all ranks agree); failure() then says why unless a peer failed.
+  bool after_substep(des::DemSolver& solver);
+  // Collective: the agreement after DemSolver::advance. True when every rank succeeded. Call it
+  // unless after_substep already returned false (the peers have agreed then).
+  bool agree(bool ok);
+  // Collective: the failure text of the lowest failing rank, on every rank.
+  std::string failure_text(const std::string& mine);
+  bool collective_failure() const { return collective_failure_; }
+  const std::string& failure() const { return failure_; }
+
+  // Collective: particles per rank (imbalance max/mean), ghosts, rebuilds and migrations, one line.
+  std::string summary() const;
+  // Collective: global sums and maxima for the monitor.
+  DemTotals totals(const des::DemSolver& solver) const;
+  // Collective: the owned particles of every rank gathered into `into` on rank 0 (others: untouched),
+  // with next_id the maximum over the ranks.
+  void gather(const des::ParticleStore& store, des::ParticleStore& into) const;
+  // Collective: the contact history of every pair with an owned particle, on rank 0 (one entry
+  // per pair).
+  std::vector<PairHistory> gather_history(const des::DemSolver& solver) const;
+  // Rank 0: writes entries into the payloads of list (built over the gathered particles).
+  static void apply_history(des::NeighborList& list, const des::ParticleStore& store, std::size_t spring,
+                            std::size_t state, const std::vector<PairHistory>& entries, std::size_t owned);
+
+  long rebuilds() const { return rebuilds_; }
+  long migrated() const { return migrated_; }  // particles this rank sent away
+  std::size_t owned() const { return ghosts_ ? ghosts_->owned() : 0; }
+
+ private:
+  void rebuild(des::DemSolver& solver);
+  void build_ghosts_and_list(des::DemSolver& solver);
+  std::vector<PairHistory> local_history(des::DemSolver& solver, bool owned_only) const;
+  // The per-substep message: to every rank, one flag word followed by the refreshed columns of
+  // the rows it holds as ghosts (counts fixed between rebuilds). One MPI_Alltoallv carries both
+  // the ghost update and the all-ranks agreement (store null: the flag only, the values stale).
+  // Returns the OR of every rank's flags.
+  int exchange(const des::ParticleStore* store, int flags);
+  void setup_exchange();
+  void sort_owned(des::ParticleStore& store) const;
+
+  MPI_Comm comm_ = MPI_COMM_NULL;  // a duplicate: the DEM's messages never meet others'
+  int rank_ = 0, size_ = 1;
+  grid::CartesianGrid grid_;
+  OwnershipMap map_;
+  std::string method_;
+  double distance_ = 0.0;  // ghost distance, m
+  double skin_ = 0.0;
+  double cutoff_ = 0.0;    // 2 r_max + skin
+  std::unique_ptr<GhostParticles> ghosts_;
+  ColumnSelection refresh_columns_;
+  std::vector<double> x0_, y0_, z0_;  // owned positions at the last global rebuild
+  std::vector<int> send_counts_, send_offsets_, recv_counts_, recv_offsets_;  // exchange(), doubles
+  std::vector<double> send_buffer_, recv_buffer_;
+  long rebuilds_ = 0;
+  long migrated_ = 0;
+  bool collective_failure_ = false;
+  std::string failure_;
+};
+
+}  // namespace tribofix::parallel

@@ -1,0 +1,35 @@
+#include "model/run/parallel_support.h"
+
+#include <mpi.h>
+
+#include "des/dem_setup.h"
+#include "model/fluid/gas_settings.h"
+
+namespace tribofix::run {
+
+WorldRanks world_ranks() {
+  WorldRanks w;
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
+  MPI_Finalized(&finalized);
+  if (!initialized || finalized) return w;
+  MPI_Comm_rank(MPI_COMM_WORLD, &w.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &w.size);
+  return w;
+}
+
+std::vector<std::string> parallel_blockers(const input::Deck& deck) {
+  std::vector<std::string> out;
+  if (fluid::gas_requested(deck))
+    out.emplace_back("the gas solver (RO_G0 is not 0: CFD or CFD-DEM) is not parallel yet");
+  if (!des::dem_requested(deck)) out.emplace_back("only the DEM (SOLIDS_MODEL(1) = 'DEM') runs in parallel");
+  return out;
+}
+
+int value_of_rank0(int value) {
+  if (world_ranks().size <= 1) return value;
+  MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return value;
+}
+
+}  // namespace tribofix::run

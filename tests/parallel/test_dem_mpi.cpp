@@ -1,0 +1,276 @@
+// The parallel DEM through the real executable (docs/parallel.md "The DEM on N ranks"): the pour
+// of tests/parallel/cases/dem_pour run serially and under `mpirun -np N tribofix` on several
+// decompositions must give the same particles (count, ids and total mass exactly; positions and
+// velocities within a stated tolerance; so far they come out bit-identical); a restart written at
+// 2 ranks continues at 1 rank to the end state of the uninterrupted 2-rank run; unsupported cases
+// stop at 2 ranks with exit 1 and a message naming what is not parallel, without hanging.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kCase = fs::path(TRIBOFIX_SOURCE_DIR) / "tests/parallel/cases/dem_pour/mfix.dat";
+// Largest position difference accepted, m (a millionth of the 1 mm diameter), and velocity, m/s.
+constexpr double kPositionTolerance = 1e-9;
+constexpr double kVelocityTolerance = 1e-6;
+
+std::string quote(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;  // stdout + stderr
+};
+
+// ranks = 0: the plain executable; else mpirun -np ranks. A 240 s timeout turns a hang into 124.
+RunResult run_case(const fs::path& dir, int ranks, const std::vector<std::string>& args) {
+  std::string command = "cd " + quote(dir.string()) + " && timeout 240 ";
+  if (ranks > 0)
+    command += quote(TRIBOFIX_MPIEXEC) + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
+  command += quote(TRIBOFIX_EXE) + " -f mfix.dat";
+  for (const std::string& a : args) command += " " + quote(a);
+  command += " > run_output.txt 2>&1 < /dev/null";
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = slurp(dir / "run_output.txt");
+  return r;
+}
+
+fs::path fresh_dir(const std::string& name, const fs::path& deck = kCase) {
+  const fs::path dir = fs::temp_directory_path() / ("tribofix_dem_mpi_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(deck, dir / "mfix.dat");
+  return dir;
+}
+
+// The particles of a snapshot, sorted by id.
+struct Particles {
+  std::vector<long long> id;
+  std::vector<double> position, velocity, mass;  // 3, 3, 1 per particle
+  double time = 0.0;
+};
+
+template <class T>
+std::vector<T> read_dataset(hid_t file, const char* name, hid_t type) {
+  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+  if (set < 0) return {};
+  const hid_t space = H5Dget_space(set);
+  const auto count = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  std::vector<T> values(count);
+  H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  H5Sclose(space);
+  H5Dclose(set);
+  return values;
+}
+
+Particles read_snapshot(const fs::path& file) {
+  Particles p;
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (h5 < 0) return p;
+  const auto id = read_dataset<long long>(h5, "id", H5T_NATIVE_LLONG);
+  const auto x = read_dataset<double>(h5, "position", H5T_NATIVE_DOUBLE);
+  const auto v = read_dataset<double>(h5, "velocity", H5T_NATIVE_DOUBLE);
+  const auto m = read_dataset<double>(h5, "mass", H5T_NATIVE_DOUBLE);
+  const hid_t attr = H5Aopen(h5, "time", H5P_DEFAULT);
+  if (attr >= 0) {
+    H5Aread(attr, H5T_NATIVE_DOUBLE, &p.time);
+    H5Aclose(attr);
+  }
+  H5Fclose(h5);
+  std::vector<std::size_t> order(id.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  for (std::size_t k : order) {
+    p.id.push_back(id[k]);
+    for (int c = 0; c < 3; ++c) {
+      p.position.push_back(x[3 * k + c]);
+      p.velocity.push_back(v[3 * k + c]);
+    }
+    p.mass.push_back(m[k]);
+  }
+  return p;
+}
+
+fs::path final_snapshot(const fs::path& dir) { return dir / "POUR_particles_000002.h5"; }  // t = 0.06 s
+
+// Exact count, ids and mass; positions and velocities within the tolerances. Prints what it got.
+void expect_same(const Particles& a, const Particles& b, const std::string& what) {
+  ASSERT_FALSE(a.id.empty()) << what;
+  ASSERT_EQ(a.id.size(), b.id.size()) << what << ": particle count";
+  EXPECT_EQ(a.id, b.id) << what << ": ids";
+  EXPECT_DOUBLE_EQ(a.time, b.time) << what;
+  double mass_a = 0.0, mass_b = 0.0;
+  for (std::size_t i = 0; i < a.mass.size(); ++i) {
+    mass_a += a.mass[i];
+    mass_b += b.mass[i];
+  }
+  EXPECT_EQ(mass_a, mass_b) << what << ": total mass (summed in id order)";
+  double dx = 0.0, dv = 0.0;
+  for (std::size_t i = 0; i < a.position.size(); ++i) {
+    dx = std::max(dx, std::abs(a.position[i] - b.position[i]));
+    dv = std::max(dv, std::abs(a.velocity[i] - b.velocity[i]));
+  }
+  std::cout << "[ compare  ] " << what << ": " << a.id.size() << " particles, max |dx| = " << dx
+            << " m, max |dv| = " << dv << " m/s" << (a.position == b.position && a.velocity == b.velocity
+                                                           ? " (bit-identical)" : "")
+            << "\n";
+  EXPECT_LE(dx, kPositionTolerance) << what;
+  EXPECT_LE(dv, kVelocityTolerance) << what;
+}
+
+// The serial reference, once per process.
+const Particles& serial_reference() {
+  static const Particles reference = [] {
+    const fs::path dir = fresh_dir("serial");
+    const RunResult r = run_case(dir, 0, {});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    Particles p = read_snapshot(final_snapshot(dir));
+    fs::remove_all(dir);
+    return p;
+  }();
+  return reference;
+}
+
+struct Layout {
+  const char* name;
+  int ranks;
+  std::vector<std::string> overrides;
+};
+
+class DemMpiPour : public ::testing::TestWithParam<Layout> {};
+
+TEST_P(DemMpiPour, SameParticlesAsTheSerialRun) {
+  const Layout& layout = GetParam();
+  const Particles& reference = serial_reference();
+  const fs::path dir = fresh_dir(layout.name);
+  const RunResult r = run_case(dir, layout.ranks, layout.overrides);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  if (layout.ranks > 1) {
+    EXPECT_NE(r.output.find("parallel DEM: " + std::to_string(layout.ranks) + " ranks"), std::string::npos)
+        << r.output;
+  }
+  expect_same(reference, read_snapshot(final_snapshot(dir)), layout.name);
+  // The monitor is rank 0's, from global sums: the last row (count, energy, overlap, contacts)
+  // as the serial run's to the printed digits is checked through the snapshot; here: one file.
+  EXPECT_TRUE(fs::exists(dir / "POUR_monitor.csv"));
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Layouts, DemMpiPour,
+    // np2_slabs: JMAX = 5 (3.2 mm ownership cells) puts the rank boundary at y = 6.4 mm, inside
+    // the settled bed, where contacts cross it all the time (with JMAX = 8 it lies between two
+    // layers of the lattice and a halved ghost distance went unnoticed; with 5 it fails).
+    ::testing::Values(Layout{"np1", 1, {}}, Layout{"np2_slabs", 2, {"JMAX=5"}},
+                      Layout{"np4_blocks", 4, {"NODESI=2", "NODESJ=1", "NODESK=2"}},
+                      Layout{"np2_metis", 2, {"DOMAIN_DECOMPOSITION=METIS"}}),
+    [](const ::testing::TestParamInfo<Layout>& param) { return std::string(param.param.name); });
+
+// The monitor's global sums: 2 ranks and the serial run give the same rows.
+TEST(DemMpi, MonitorRowsMatchTheSerialRun) {
+  const fs::path serial = fresh_dir("monitor_serial");
+  const fs::path parallel = fresh_dir("monitor_np2");
+  // A shorter run is enough for the monitor (TSTOP = 0.03 s; the bed is forming).
+  ASSERT_EQ(run_case(serial, 0, {"TSTOP=0.03"}).exit_code, 0);
+  const RunResult r = run_case(parallel, 2, {"TSTOP=0.03", "NODESI=2", "NODESJ=1"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Counts exact; the energy is a sum in another order (per rank, then over ranks): 1e-12 relative.
+  std::istringstream a(slurp(serial / "POUR_monitor.csv")), b(slurp(parallel / "POUR_monitor.csv"));
+  std::string line_a, line_b;
+  std::size_t rows = 0;
+  while (std::getline(a, line_a)) {
+    ASSERT_TRUE(std::getline(b, line_b)) << "the 2-rank monitor is shorter";
+    if (line_a.empty() || !(std::isdigit(static_cast<unsigned char>(line_a[0])) || line_a[0] == '-')) {
+      EXPECT_EQ(line_a, line_b);  // header and comments
+      continue;
+    }
+    std::istringstream fa(line_a), fb(line_b);
+    std::string va, vb;
+    while (std::getline(fa, va, ',')) {
+      ASSERT_TRUE(std::getline(fb, vb, ',')) << line_b;
+      const double x = std::stod(va), y = std::stod(vb);
+      EXPECT_LE(std::abs(x - y), 1e-12 * std::abs(x)) << line_a << "\n" << line_b;
+    }
+    ++rows;
+  }
+  EXPECT_FALSE(std::getline(b, line_b)) << "the 2-rank monitor is longer";
+  EXPECT_GE(rows, 30u);
+  fs::remove_all(serial);
+  fs::remove_all(parallel);
+}
+
+// A restart written by 2 ranks, continued on 1 rank, ends where the uninterrupted 2-rank run ends.
+TEST(DemMpi, RestartFromTwoRanksContinuesOnOne) {
+  const fs::path whole = fresh_dir("restart_whole");
+  const fs::path split = fresh_dir("restart_split");
+  const RunResult a = run_case(whole, 2, {"NODESI=2", "NODESJ=1"});
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const RunResult first = run_case(split, 2, {"NODESI=2", "NODESJ=1", "TSTOP=0.03"});
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_TRUE(fs::exists(split / "POUR_RES.h5"));
+  const RunResult second = run_case(split, 0, {"RUN_TYPE=RESTART_1"});
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  expect_same(read_snapshot(final_snapshot(whole)), read_snapshot(final_snapshot(split)), "restart 2 -> 1 ranks");
+  fs::remove_all(whole);
+  fs::remove_all(split);
+}
+
+// Cases the parallel path does not support stop before work at 2 ranks: exit 1, a message.
+TEST(DemMpi, UnsupportedCasesStopCleanly) {
+  {
+    const fs::path dir = fresh_dir("refuse_gas", fs::path(TRIBOFIX_SOURCE_DIR) / "tutorials/sippola_column/mfix.dat");
+    const RunResult r = run_case(dir, 2, {});
+    EXPECT_EQ(r.exit_code, 1) << r.output;  // 124 would be the timeout: a hang
+    EXPECT_NE(r.output.find("cannot run on 2 MPI ranks"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("gas solver"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "SIPPOLA_COLUMN.LOG") && slurp(dir / "SIPPOLA_COLUMN.LOG").find("t = ") != std::string::npos);
+    fs::remove_all(dir);
+  }
+  {
+    const fs::path dir = fresh_dir("refuse_verlet");
+    const RunResult r = run_case(dir, 2, {"DES_INTG_METHOD=VELOCITY_VERLET"});
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("VELOCITY_VERLET' is not parallel yet"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "POUR_particles_000000.h5"));
+    fs::remove_all(dir);
+  }
+  {
+    // NODESI x NODESJ x NODESK must equal the rank count (MFIX's rule), on every rank alike.
+    const fs::path dir = fresh_dir("refuse_nodes");
+    const RunResult r = run_case(dir, 2, {"NODESI=3"});
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("NODESI"), std::string::npos) << r.output;
+    fs::remove_all(dir);
+  }
+}
+
+}  // namespace
