@@ -10,6 +10,10 @@ include(CheckLanguage)
 option(TRIBOFIX_FORTRAN "Build the Fortran usr module (needs gfortran)" ON)
 option(TRIBOFIX_TESTS "Build the test suite" ON)
 option(TRIBOFIX_NATIVE "Compile with -march=native (benchmarks; binaries then do not move between CPUs)" OFF)
+# Robustness builds, each in its own folder (cmake/Sanitizers.cmake): ASan + UBSan on everything
+# including case plugins (scripts/test.sh --sanitize), and the libFuzzer targets (scripts/fuzz.sh).
+option(TRIBOFIX_SANITIZE "Build with -fsanitize=address,undefined (core, executable, tests, case plugins)" OFF)
+option(TRIBOFIX_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 set(TRIBOFIX_HAVE_FORTRAN OFF)
 if(TRIBOFIX_FORTRAN)
@@ -33,6 +37,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Sanitizers)
 
 # ---- dependencies (Debian 12 packages; scripts/setup.sh installs them) ----
 find_package(MPI REQUIRED COMPONENTS C CXX)
@@ -94,6 +99,9 @@ add_custom_target(docs
 if(TRIBOFIX_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(TRIBOFIX_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 add_subdirectory(bench)
 

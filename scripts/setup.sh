@@ -3,6 +3,7 @@
 # Idempotent: installed packages are skipped, a second run rebuilds incrementally.
 #   scripts/setup.sh            # Release build in build/
 #   BUILD_DIR=out scripts/setup.sh
+#   BUILD_DIR=out CMAKE_ARGS="-DTRIBOFIX_SANITIZE=ON" scripts/setup.sh
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${BUILD_DIR:-$root/build}
@@ -31,7 +32,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-if [ ! -f "$build_dir/CMakeCache.txt" ]; then
-  cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
+# CMAKE_ARGS: extra configure options (scripts/test.sh --sanitize passes its own); given, they are
+# applied to an existing build folder too.
+if [ ! -f "$build_dir/CMakeCache.txt" ] || [ -n "${CMAKE_ARGS:-}" ]; then
+  # shellcheck disable=SC2086 # CMAKE_ARGS is a list of words
+  cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-}
 fi
 cmake --build "$build_dir" -j"$jobs"

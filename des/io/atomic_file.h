@@ -1,7 +1,7 @@
 // Files that are never seen half-written: write to a temporary name next to the target, sync,
 // rename over the target, sync the folder (as model/run/restart_file.cpp does for the restart).
 // Also where a continued run keeps outputs it would otherwise overwrite, and the fault-injection
-// test hook of the crash tests (docs/robustness_crash.md).
+// test hook of the crash tests (docs/robustness.md §3).
 #pragma once
 
 #include <cstddef>

@@ -200,10 +200,14 @@ std::vector<std::string> KeywordRegistry::suggestions(std::string_view name,
   std::vector<std::pair<std::size_t, std::string>> scored;
   for (const auto& [known, kw] : keywords_) {
     if (kw.status() == TFX_KW_DEPRECATED) continue;
-    const std::size_t d = edit_distance(wanted, known);
     // Close enough to be a typo: a third of the length, at least 2 edits; or a shared prefix.
     const std::size_t limit = std::max<std::size_t>(2, wanted.size() / 3);
     const bool prefix = wanted.size() >= 4 && known.rfind(wanted, 0) == 0;
+    // The distance is at least the difference in length: skip the O(n m) table when that alone
+    // rules the name out (unknown names against 1100 keywords were the input fuzzer's hot spot).
+    const std::size_t length_gap = wanted.size() > known.size() ? wanted.size() - known.size() : known.size() - wanted.size();
+    if (!prefix && length_gap > limit) continue;
+    const std::size_t d = edit_distance(wanted, known);
     if (d <= limit || prefix) scored.emplace_back(prefix ? std::min(d, limit) : d, known);
   }
   std::sort(scored.begin(), scored.end());

@@ -541,6 +541,12 @@ std::string squeeze_upper(std::string_view text) {
 
 void parse_mfix_text(std::string_view text, const std::string& file_label, Deck& deck,
                      Diagnostics& diagnostics) {
+  // Checked here rather than in parse_mfix_file so that text from anywhere (the input fuzzer,
+  // tests/fuzz) takes exactly the path of a file.
+  if (text.find('\0') != std::string_view::npos) {
+    diagnostics.error({file_label, 0}, "", "the file contains NUL bytes: not an mfix.dat text file");
+    return;
+  }
   LineContext ctx;
   ctx.deck = &deck;
   ctx.diagnostics = &diagnostics;
@@ -596,12 +602,7 @@ void parse_mfix_file(const std::filesystem::path& path, Deck& deck, Diagnostics&
   }
   std::ostringstream content;
   content << in.rdbuf();
-  const std::string text = content.str();
-  if (text.find('\0') != std::string::npos) {
-    diagnostics.error({path.string(), 0}, "", "the file contains NUL bytes: not an mfix.dat text file");
-    return;
-  }
-  parse_mfix_text(text, path.string(), deck, diagnostics);
+  parse_mfix_text(content.str(), path.string(), deck, diagnostics);
 }
 
 void parse_override(std::string_view argument, int argno, Deck& deck, Diagnostics& diagnostics) {

@@ -17,7 +17,8 @@ namespace tribofix::input {
 // first); a file that cannot be read is an error too.
 void parse_mfix_file(const std::filesystem::path& path, Deck& deck, Diagnostics& diagnostics);
 
-// The same for text already in memory; file_label is what messages call the file.
+// The same for text already in memory (NUL bytes are refused as in a file); file_label is what
+// messages call the file.
 void parse_mfix_text(std::string_view text, const std::string& file_label, Deck& deck,
                      Diagnostics& diagnostics);
 

@@ -437,7 +437,7 @@ PluginBuild build_case_plugin(const fs::path& case_dir_in, const fs::path& outpu
 
   // The manifest catches what mtimes cannot: a source removed, another compiler, another ABI.
   std::string manifest = "abi " + std::to_string(TFX_ABI_VERSION) + "\ncxx " + cfg::kCxxCompiler +
-                         "\ncc " + cfg::kCCompiler + "\nfc " + cfg::kFortranCompiler + "\n";
+                         "\ncc " + cfg::kCCompiler + "\nfc " + cfg::kFortranCompiler + "\nflags " + cfg::kPluginFlags + "\n";
   for (const fs::path& s : build.sources) manifest += "source " + s.string() + "\n";
   const fs::path manifest_file = output_dir / ".usr_build.manifest";
 
@@ -490,14 +490,17 @@ PluginBuild build_case_plugin(const fs::path& case_dir_in, const fs::path& outpu
     objects.push_back(object.string());
   };
 
-  const std::vector<std::string> cxx_flags = {cfg::kCxxCompiler, "-std=c++20", "-O2", "-fPIC",
-                                              "-I", source_root.string()};
-  const std::vector<std::string> c_flags = {cfg::kCCompiler, "-O2", "-fPIC", "-I",
-                                            source_root.string()};
+  // kPluginFlags: a sanitized solver (TRIBOFIX_SANITIZE) builds sanitized plugins.
+  const std::vector<std::string> extra_flags = split_flags(cfg::kPluginFlags);
+  std::vector<std::string> cxx_flags = {cfg::kCxxCompiler, "-std=c++20", "-O2", "-fPIC",
+                                        "-I", source_root.string()};
+  std::vector<std::string> c_flags = {cfg::kCCompiler, "-O2", "-fPIC", "-I", source_root.string()};
   // -J: the case's own modules go to the scratch folder (also searched by USE), never into the
   // shared module folder of the solver, which parallel builds would race on.
-  const std::vector<std::string> f_flags = {cfg::kFortranCompiler, "-O2", "-fPIC", "-I",
-                                            cfg::kFortranModuleDir, "-J", scratch.path().string()};
+  std::vector<std::string> f_flags = {cfg::kFortranCompiler, "-O2", "-fPIC", "-I",
+                                      cfg::kFortranModuleDir, "-J", scratch.path().string()};
+  for (std::vector<std::string>* flags : {&cxx_flags, &c_flags, &f_flags})
+    flags->insert(flags->end(), extra_flags.begin(), extra_flags.end());
 
   for (const fs::path& s : fortran) compile(f_flags, s);
   for (const fs::path& s : c) compile(c_flags, s);
@@ -508,6 +511,7 @@ PluginBuild build_case_plugin(const fs::path& case_dir_in, const fs::path& outpu
   // resolve against the solver at dlopen time.
   const fs::path tmp_library = output_dir / ("." + std::string(kPluginLibraryName) + "." + pid + ".tmp");
   std::vector<std::string> link = {cfg::kCxxCompiler, "-shared", "-fPIC", "-o", tmp_library.string()};
+  link.insert(link.end(), extra_flags.begin(), extra_flags.end());
   link.insert(link.end(), objects.begin(), objects.end());
   if (!fortran.empty()) {
     link.push_back(fortran_lib.string());

@@ -24,7 +24,7 @@ volatile std::sig_atomic_t g_signal = 0;
 
 // Every SIGINT/SIGTERM only asks for the clean stop, a repeated one too: a Ctrl-C on `tribofix
 // batch` reaches its runs twice (from the terminal and forwarded), and must still end them with a
-// restart. SIGKILL ends a run at once and loses nothing either (docs/robustness_crash.md).
+// restart. SIGKILL ends a run at once and loses nothing either (docs/robustness.md §3).
 extern "C" void remember_signal(int signal_number) { g_signal = signal_number; }
 
 // SIGINT/SIGTERM end the run cleanly after the current step (restart written, exit 0).

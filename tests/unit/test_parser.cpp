@@ -287,3 +287,13 @@ TEST(Parser, IgnoredSwitchRefusesAValueThatAsksForAMissingModel) {
   // The harmless value needs no warning: it is what TriboFIX does.
   EXPECT_EQ(diagnostics.all().size(), 1u);
 }
+
+// The NUL check is in parse_mfix_text itself (not only when a file is read), so text from anywhere
+// -- the input fuzzer, tests/fuzz -- takes the path of a file.
+TEST(Parser, TextWithNulBytesIsRefusedAsAFileIs) {
+  Parsed p(std::string("DT = 0.5\n", 9) + std::string(1, '\0') + "COUNT = 3\n");
+  ASSERT_EQ(p.diagnostics.error_count(), 1) << p.messages();
+  EXPECT_EQ(p.diagnostics.all().front().where.line, 0);
+  EXPECT_NE(p.messages().find("NUL bytes"), std::string::npos) << p.messages();
+  EXPECT_TRUE(p.deck.entries().empty());
+}

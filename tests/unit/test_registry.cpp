@@ -1,6 +1,7 @@
 // The keyword registry: every table loads, and every MFIX keyword a DEM/CFD-DEM case uses is known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "model/input/keyword_docs.h"
@@ -100,6 +101,18 @@ TEST(Registry, SuggestionsForTypos) {
   EXPECT_EQ(close.front(), "TSTOP");
   EXPECT_EQ(registry.suggestions("RUN_NAM").front(), "RUN_NAME");
   EXPECT_TRUE(registry.suggestions("QQQQQQQQQQQQQQ").empty());
+}
+
+// suggestions() skips keywords whose length alone is out of reach (an optimisation found by the
+// input fuzzer); a short prefix of a long keyword must still be suggested, a very long garbage
+// name must give nothing (and quickly).
+TEST(Registry, SuggestionsForPrefixesAndLongNames) {
+  const input::KeywordRegistry registry = run::build_registry();
+  const auto prefix = registry.suggestions("DES_INTG");  // 8 of DES_INTG_METHOD's 15 letters
+  EXPECT_NE(std::find(prefix.begin(), prefix.end(), "DES_INTG_METHOD"), prefix.end());
+  EXPECT_EQ(registry.suggestions("DES_INTG_METHO").front(), "DES_INTG_METHOD");
+  EXPECT_EQ(registry.suggestions("XDES_INTG_METHOD").front(), "DES_INTG_METHOD");
+  EXPECT_TRUE(registry.suggestions(std::string(300, 'Q')).empty());
 }
 
 TEST(Registry, MarkdownDocsListEveryKeyword) {
