@@ -37,14 +37,19 @@ inline std::string shell_quote(const std::string& text) {
 }
 
 // Runs tribofix with args in dir; stdout and stderr are captured separately.
-inline Result run_tribofix(const std::filesystem::path& dir, const std::vector<std::string>& args) {
+// timeout_seconds > 0: the run is killed after that long (timeout(1); exit code 124 then), so
+// that a hang fails the test instead of blocking ctest.
+inline Result run_tribofix(const std::filesystem::path& dir, const std::vector<std::string>& args,
+                           int timeout_seconds = 0) {
   // Captures go to the temp folder, unique per process and call: tests run in parallel and
   // some run inside the source tree, which must stay untouched.
   static int calls = 0;
   const std::string stem = "tribofix_capture_" + std::to_string(::getpid()) + "_" + std::to_string(++calls);
   const std::filesystem::path out = std::filesystem::temp_directory_path() / (stem + ".out");
   const std::filesystem::path err = std::filesystem::temp_directory_path() / (stem + ".err");
-  std::string command = "cd " + shell_quote(dir.string()) + " && " + shell_quote(TRIBOFIX_EXE);
+  std::string command = "cd " + shell_quote(dir.string()) + " && ";
+  if (timeout_seconds > 0) command += "timeout -k 5 " + std::to_string(timeout_seconds) + " ";
+  command += shell_quote(TRIBOFIX_EXE);
   for (const std::string& a : args) command += " " + shell_quote(a);
   command += " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
   const int status = std::system(command.c_str());

@@ -25,22 +25,7 @@ inline constexpr int kTimedOut = 124;
 
 // Runs tribofix with args in dir, killed after `seconds` (exit code kTimedOut then).
 inline Result run_limited(const std::filesystem::path& dir, const std::vector<std::string>& args, int seconds = 60) {
-  static int calls = 0;
-  const std::string stem = "tribofix_hard_" + std::to_string(::getpid()) + "_" + std::to_string(++calls);
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / (stem + ".out");
-  const std::filesystem::path err = std::filesystem::temp_directory_path() / (stem + ".err");
-  std::string command = "cd " + shell_quote(dir.string()) + " && timeout -k 5 " + std::to_string(seconds) + " " +
-                        shell_quote(TRIBOFIX_EXE);
-  for (const std::string& a : args) command += " " + shell_quote(a);
-  command += " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
-  const int status = std::system(command.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(out);
-  r.err = read_file(err);
-  std::filesystem::remove(out);
-  std::filesystem::remove(err);
-  return r;
+  return run_tribofix(dir, args, seconds);
 }
 
 // A monitor CSV by column: name -> the values of every row.
