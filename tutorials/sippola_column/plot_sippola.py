@@ -226,7 +226,8 @@ def main(batch):
     with open(os.path.join(out, "sippola_summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["model", "end_time_s", "charge_mean_pC", "fes_over_weight", "fes_sr_mean_N", "fes_lr_mean_N",
-                    "wall_fraction", "wall_held_fraction", "pressure_drop_pa", "wall_held_10ms_fraction"])
+                    "wall_fraction", "wall_held_fraction", "pressure_drop_pa", "wall_held_10ms_fraction",
+                    "max_overlap_over_diameter"])
         for name, m, g in zip(names, mons, gas):
             if "time" not in m or len(m["time"]) == 0:
                 continue
@@ -237,7 +238,8 @@ def main(batch):
                    np.nanmean(m["fes_sr_mean"][tail]), np.nanmean(m["fes_lr_mean"][tail]) if "fes_lr_mean" in m else np.nan,
                    near[-1] if len(near) else np.nan, held[-1] if len(held) else np.nan,
                    np.nanmean(g["pressure_drop_faces_pa"][gtail]) if gtail is not None else np.nan,
-                   held_short[-1] if len(held_short) else np.nan]
+                   held_short[-1] if len(held_short) else np.nan,
+                   np.nanmax(m["max_overlap_over_diameter"]) if "max_overlap_over_diameter" in m else np.nan]
             w.writerow([row[0]] + [f"{v:.4g}" for v in row[1:]])
             summary.append(row)
     for row in summary:
