@@ -211,7 +211,8 @@ void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
   ++rebuilds_;
 }
 
-std::vector<PairHistory> DemParallel::local_history(des::DemSolver& solver, bool owned_only) const {
+std::vector<PairHistory> DemParallel::local_history(des::DemSolver& solver, bool owned_only,
+                                                    std::vector<std::array<std::size_t, 2>>* pair_rows) const {
   des::NeighborList& list = solver.neighbors();
   const des::ParticleStore& store = solver.particles();
   const std::size_t owned = ghosts_ ? ghosts_->owned() : store.size();
@@ -236,6 +237,7 @@ std::vector<PairHistory> DemParallel::local_history(des::DemSolver& solver, bool
       const double sign = forward ? 1.0 : -1.0;
       h.values = {sign * sp[0], sign * sp[1], sign * sp[2], st[0], st[1]};
       out.push_back(h);
+      if (pair_rows) pair_rows->push_back({i, j});
     }
   return out;
 }
@@ -278,32 +280,14 @@ void DemParallel::rebuild(des::DemSolver& solver) {
   // The history of every pair with an owned particle goes to the new owner of that particle.
   const std::vector<int> owners = particle_owners(map_, grid_, store, owned);
   std::vector<std::vector<double>> outgoing(static_cast<std::size_t>(size_));
-  {
-    des::NeighborList& list = solver.neighbors();
-    const auto offsets = list.offsets();
-    const auto partners = list.partners();
-    const double* spring = list.payload(solver.spring_payload());
-    const double* state = list.payload(solver.state_payload());
-    const std::int64_t* id = store.integer(des::Int::Id);
-    const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
-    for (std::size_t i = 0; i < rows; ++i)
-      for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
-        const std::size_t j = partners[s];
-        if (i >= owned && j >= owned) continue;
-        const double* sp = spring + 3 * static_cast<std::size_t>(s);
-        const double* st = state + 2 * static_cast<std::size_t>(s);
-        if (sp[0] == 0.0 && sp[1] == 0.0 && sp[2] == 0.0 && st[0] == 0.0 && st[1] == 0.0) continue;
-        PairHistory h;
-        const bool forward = id[i] < id[j];
-        h.lo = forward ? id[i] : id[j];
-        h.hi = forward ? id[j] : id[i];
-        const double sign = forward ? 1.0 : -1.0;
-        h.values = {sign * sp[0], sign * sp[1], sign * sp[2], st[0], st[1]};
-        const int to_i = i < owned ? owners[i] : -1;
-        const int to_j = j < owned ? owners[j] : -1;
-        if (to_i >= 0) pack(h, outgoing[static_cast<std::size_t>(to_i)]);
-        if (to_j >= 0 && to_j != to_i) pack(h, outgoing[static_cast<std::size_t>(to_j)]);
-      }
+  std::vector<std::array<std::size_t, 2>> rows;
+  const std::vector<PairHistory> history = local_history(solver, true, &rows);
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    const auto [i, j] = rows[k];
+    const int to_i = i < owned ? owners[i] : -1;
+    const int to_j = j < owned ? owners[j] : -1;
+    if (to_i >= 0) pack(history[k], outgoing[static_cast<std::size_t>(to_i)]);
+    if (to_j >= 0 && to_j != to_i) pack(history[k], outgoing[static_cast<std::size_t>(to_j)]);
   }
   const std::vector<PairHistory> incoming = unpack(alltoallv(comm_, outgoing));
   ghosts_->drop(store);

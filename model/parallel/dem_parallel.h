@@ -112,7 +112,9 @@ class DemParallel {
  private:
   void rebuild(des::DemSolver& solver);
   void build_ghosts_and_list(des::DemSolver& solver);
-  std::vector<PairHistory> local_history(des::DemSolver& solver, bool owned_only) const;
+  // pair_rows (optional): the store rows (i, j) of each returned pair, for routing it to their owners.
+  std::vector<PairHistory> local_history(des::DemSolver& solver, bool owned_only,
+                                         std::vector<std::array<std::size_t, 2>>* pair_rows = nullptr) const;
   // The per-substep message: to every rank, one flag word followed by the refreshed columns of
   // the rows it holds as ghosts (counts fixed between rebuilds). One MPI_Alltoallv carries both
   // the ghost update and the all-ranks agreement (store null: the flag only, the values stale).
