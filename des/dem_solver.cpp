@@ -610,6 +610,11 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
   // in cache, when nothing moves the particles between the sweep and the next neighbour update.
   const bool reuse_displacement =
       fused && settings_.integrator != Integrator::VelocityVerlet && !hooks.acts_at(DesCallPoint::Usr2);
+  // Forces are kept after the last substep (outputs, restarts), when usr2_des reads them and
+  // when the next substep needs them (velocity Verlet); else the fused sweep zeroes them in cache.
+  const bool clear_forces = fused && settings_.integrator != Integrator::VelocityVerlet &&
+                            !hooks.reads_forces_after_substep();
+  const bool external_rebuilds = hooks.rebuilds_neighbors();
   bool displacement_known = false;  // block_displaced_ holds the answer for the current positions
   forces_zero_ = false;             // the caller may have written forces since the last advance
   refresh_list_cache();
@@ -620,7 +625,9 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
     // Positions move before the neighbour check in velocity Verlet, after the forces otherwise:
     // either way the list is checked at the positions the forces are computed at.
     if (settings_.integrator == Integrator::VelocityVerlet) verlet_kick_drift(particles_, h, gravity);
-    if (displacement_known)
+    if (external_rebuilds)
+      neighbors_.update(particles_, domain_.search_box(), stats_.substeps, false);
+    else if (displacement_known)
       neighbors_.update(particles_, domain_.search_box(), stats_.substeps, block_displaced_);
     else
       neighbors_.update(particles_, domain_.search_box(), stats_.substeps);
@@ -629,11 +636,11 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
       stats_.contacts = 0;
       events_.clear();
       block_ok_ = true;
-      block_displaced_ = false;
+      // Preset to true when the answer is not used (something moves particles at usr2_des, or
+      // the caller rebuilds the list): the sweep then skips the per-block test.
+      block_displaced_ = !reuse_displacement;
       const PostForceUpdate update(particles_, settings_.integrator, h, gravity, first_ab2_step_);
-      // Forces are kept after the last substep (outputs, restarts) and whenever usr2_des acts or
-      // the next substep needs them (velocity Verlet); else zeroed while in cache.
-      const bool clear = reuse_displacement && s + 1 < substeps;
+      const bool clear = clear_forces && s + 1 < substeps;
       pair_sweep(h, false, &update, clear);
       forces_zero_ = clear;
       if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
@@ -656,7 +663,12 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
       failure_ = overlap_abort_message();
       return false;
     }
+    const long builds_before_usr2 = neighbors_.stats().builds;
+    const std::size_t rows_before_usr2 = particles_.size();
     if (!hooks.call(DesCallPoint::Usr2, time, h)) return false;
+    // A hook that rebuilt the list (the parallel DEM's migration) may have brought rows whose
+    // accumulators were not cleared.
+    if (neighbors_.stats().builds != builds_before_usr2 || particles_.size() != rows_before_usr2) forces_zero_ = false;
   }
   stats_.max_overlap_ratio = max_ratio_step_;
   // One note per outlet and fluid step, not per particle: a discharging hopper is normal.

@@ -36,6 +36,14 @@ class DesHooks {
   // usr1_des idle and no contact events wanted, the DEM integrates each block of particles
   // inside its force sweep, before the (still made) usr1_des call.
   virtual bool acts_at(DesCallPoint /*point*/) const { return true; }
+  // False when nothing at usr2_des reads the substep's forces (it may still move particles):
+  // the fused sweep then clears the accumulators while they are in cache. By default whoever
+  // acts at usr2_des may read them.
+  virtual bool reads_forces_after_substep() const { return acts_at(DesCallPoint::Usr2); }
+  // True when the caller rebuilds the neighbour list itself whenever a particle moved more than
+  // skin/2 since the last build (the parallel DEM's global rebuilds, docs/parallel.md): the DEM
+  // then skips its own displacement test, which could never fire.
+  virtual bool rebuilds_neighbors() const { return false; }
 };
 
 struct DemSettings {

@@ -62,6 +62,10 @@ class NeighborList {
   // Changes the re-sort interval (0 = never): the parallel DEM keeps its ghost rows after the
   // owned ones, so its list must not permute the store (model/parallel/dem_parallel.h).
   void set_sort_interval(long interval) { settings_.sort_interval = interval; }
+  // Changes the forced rebuild interval (0 = displacement only). The parallel DEM rebuilds the
+  // list itself at the displacement rule and skips the list's own test, so a build in between
+  // would leave the list without that guarantee: it sets 0.
+  void set_rebuild_interval(long interval) { settings_.rebuild_interval = interval; }
   // Rebuilds when needed (displacement > skin/2, or the interval); true when it rebuilt.
   bool update(ParticleStore& store, const SearchBox& box, long substep);
   // For a caller that moves the particles block by block (the DEM's fused sweep) and so can

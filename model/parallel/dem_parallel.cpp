@@ -164,6 +164,9 @@ void DemParallel::start(des::DemSolver& solver) {
   store.remove_flagged(foreign);
   // The list must not re-sort: the ghost rows follow the owned ones (sort_owned keeps locality).
   solver.neighbors().set_sort_interval(0);
+  // Only the global rebuilds build the list (the DEM skips its own displacement test on N ranks,
+  // DesHooks::rebuilds_neighbors): NEIGHBOR_SEARCH_N's interval does not apply here.
+  solver.neighbors().set_rebuild_interval(0);
   build_ghosts_and_list(solver);
   apply_history(solver.neighbors(), store, solver.spring_payload(), solver.state_payload(), history,
                 ghosts_->owned());

@@ -478,6 +478,10 @@ class DemStep final : public StepStage {
     bool acts_at(des::DesCallPoint point) const override {
       return link_ != nullptr || services_.has_modules() || (parallel_ && point == des::DesCallPoint::Usr2);
     }
+    // The parallel DEM's usr2_des work (ghost refresh, global rebuild) reads no forces.
+    bool reads_forces_after_substep() const override { return link_ != nullptr || services_.has_modules(); }
+    // Parallel: the global rebuilds follow the list's own skin/2 rule (DemParallel::after_substep).
+    bool rebuilds_neighbors() const override { return parallel_ != nullptr; }
     bool contact_events(std::span<const tfx_contact_event> events) override {
       return services_.deliver_contact_events(events.data(), events.size());
     }
