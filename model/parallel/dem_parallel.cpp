@@ -64,6 +64,15 @@ void pack(const PairHistory& h, std::vector<double>& out) {
   out.insert(out.end(), h.values.begin(), h.values.end());
 }
 
+// METIS weights of a DEM without gas: one constraint, 100 per particle + 1 per cell, so the
+// particles are balanced and the empty cells still count a little (a map of a box without
+// particles is then an even cell split).
+std::vector<std::int64_t> particle_weights(const std::vector<std::int64_t>& particles_per_cell) {
+  std::vector<std::int64_t> weights(particles_per_cell.size());
+  for (std::size_t c = 0; c < weights.size(); ++c) weights[c] = 100 * particles_per_cell[c] + 1;
+  return weights;
+}
+
 double largest_radius(MPI_Comm comm, const des::ParticleStore& store) {
   const double* r = store.real(des::Real::Radius);
   double local = 0.0;
@@ -115,18 +124,24 @@ DemParallel::DemParallel(MPI_Comm comm, const input::Deck& deck, const std::stri
     throw std::runtime_error(text.empty() ? input_file + ": the domain decomposition is invalid" : text);
   }
   if (settings->method == DecompositionMethod::Metis) {
-    // No gas: one constraint (ncon = 1), 100 per particle + 1 per cell, so the particles are
-    // balanced and the empty cells still count a little (a map of a box without particles is
-    // then an even cell split).
-    std::vector<std::int64_t> counts(grid_.cell_count(), 1);
+    // Every rank holds every particle here: its own counts are the global ones.
+    std::vector<std::int64_t> counts(grid_.cell_count(), 0);
     const des::ParticleStore& p = solver.particles();
     const double *x = p.real(des::Real::X), *y = p.real(des::Real::Y), *z = p.real(des::Real::Z);
     for (std::size_t i = 0; i < p.size(); ++i) {
       const grid::CellIndex c = grid_.cell_of({x[i], y[i], z[i]});
-      counts[grid_.cell(c.i, c.j, c.k)] += 100;
+      ++counts[grid_.cell(c.i, c.j, c.k)];
     }
-    map_ = metis_map(comm_, cells, counts, {});
+    map_ = metis_map(comm_, cells, particle_weights(counts), {});
     method_ = "METIS (particle weights)";
+    rebalance_interval_ = settings->rebalance_interval;
+    imbalance_threshold_ = settings->imbalance_threshold;
+    if (rebalance_interval_) {
+      char text[120];
+      std::snprintf(text, sizeof text, "; re-balanced every DLB_DT = %.4E s above DLB_IMBALANCE = %.3g",
+                    *rebalance_interval_, imbalance_threshold_);
+      method_ += text;
+    }
   } else {
     map_ = OwnershipMap::cartesian(cells, settings->nodes);
     method_ = "NODESI x NODESJ x NODESK = " + std::to_string(settings->nodes[0]) + " x " +
@@ -412,6 +427,25 @@ std::string DemParallel::failure_text(const std::string& mine) {
   std::string text = root == rank_ ? mine : std::string(static_cast<std::size_t>(length), ' ');
   mpi_check(MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, root, comm_), "MPI_Bcast");
   return root == 0 ? text : "rank " + std::to_string(root) + ": " + text;
+}
+
+std::string DemParallel::rebalance_if_due(des::DemSolver& solver, double step_start, double time) {
+  if (!rebalance_interval_) return "";
+  if (!policy_) policy_.emplace(imbalance_threshold_, rebalance_interval_, step_start);
+  if (!policy_->due(time)) return "";  // the same answer on every rank: the same time and interval
+  const std::size_t owned = ghosts_->owned();
+  const LoadReport before = gather_load(comm_, static_cast<std::int64_t>(owned));
+  char at[60];
+  std::snprintf(at, sizeof at, "load check at t = %.6E s: ", time);
+  if (!policy_->decide(time, before)) return std::string(at) + format_load(before) + " (kept)";
+  const std::vector<std::int64_t> counts = global_cell_counts(comm_, grid_, solver.particles(), owned);
+  map_ = metis_map(comm_, map_.cells(), particle_weights(counts), {});
+  rebuild(solver);  // routes the contact history to the new owners and migrates
+  ++rebalances_;
+  const LoadReport after = gather_load(comm_, static_cast<std::int64_t>(ghosts_->owned()));
+  char moved[80];
+  std::snprintf(moved, sizeof moved, " above DLB_IMBALANCE = %.3g: re-partitioned (METIS), now ", imbalance_threshold_);
+  return std::string(at) + format_load(before) + moved + format_load(after);
 }
 
 std::string DemParallel::summary() const {

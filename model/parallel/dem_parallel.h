@@ -41,6 +41,7 @@
 #include "des/dem_solver.h"
 #include "model/grid/cartesian_grid.h"
 #include "model/input/deck.h"
+#include "model/parallel/load_balance.h"
 #include "model/parallel/ownership_map.h"
 #include "model/parallel/particle_migration.h"
 
@@ -91,6 +92,15 @@ class DemParallel {
   bool collective_failure() const { return collective_failure_; }
   const std::string& failure() const { return failure_; }
 
+  // Collective, between fluid steps (the same time on every rank): dynamic load balance. Every
+  // DLB_DT of simulated time the particles per rank are counted; when max/mean exceeds
+  // DLB_IMBALANCE, a new METIS map is computed from the particles per cell now and every rank
+  // rebuilds onto it (migration with contact history, as at a global rebuild). Returns the log
+  // line of the check ("" when none was due or DLB_DT is undefined).
+  // step_start: the fluid step's start (the first call starts the DLB_DT clock there); time: its end.
+  std::string rebalance_if_due(des::DemSolver& solver, double step_start, double time);
+  long rebalances() const { return rebalances_; }
+
   // Collective: particles per rank (imbalance max/mean), ghosts, rebuilds and migrations, one line.
   std::string summary() const;
   // Collective: global sums and maxima for the monitor.
@@ -138,6 +148,10 @@ class DemParallel {
   std::vector<double> send_buffer_, recv_buffer_;
   long rebuilds_ = 0;
   long migrated_ = 0;
+  long rebalances_ = 0;
+  std::optional<double> rebalance_interval_;  // DLB_DT, s (METIS only)
+  double imbalance_threshold_ = 1.2;          // DLB_IMBALANCE
+  std::optional<RebalancePolicy> policy_;     // started at the first call (the run's start time)
   bool collective_failure_ = false;
   std::string failure_;
 };

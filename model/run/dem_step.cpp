@@ -371,6 +371,9 @@ class DemStep final : public StepStage {
         if (!ctx->failed) tfx_fail(ctx, text.c_str());
         return;
       }
+      // Dynamic load balance (DLB_DT), at the end of the fluid step on every rank.
+      const std::string load = parallel_->rebalance_if_due(*solver_, ctx->time, ctx->time + ctx->dt);
+      if (!load.empty()) services_->log(2, "parallel DEM: " + load);
     } else if (!ok) {
       if (!ctx->failed) tfx_fail(ctx, solver_->failure().c_str());
     }

@@ -43,7 +43,8 @@ foreach(ranks 1 4)
 endforeach()
 
 # The parallel DEM through the real executable (tests/parallel/cases/dem_pour): serial against
-# mpirun -np 1, 2, 4 on slabs, blocks and METIS; a 2 -> 1 rank restart; refusals. A plain
+# mpirun -np 1, 2, 4 on slabs, blocks and METIS; a 2 -> 1 rank restart; the METIS re-balance;
+# refusals. A plain
 # GoogleTest program that starts the runs itself (one ctest entry per group of tests).
 add_executable(test_dem_mpi test_dem_mpi.cpp)
 target_link_libraries(test_dem_mpi PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
@@ -51,7 +52,7 @@ target_compile_definitions(test_dem_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:trib
                                                 TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_dem_mpi tribofix)
-foreach(group Pour Monitor Restart Unsupported)
+foreach(group Pour Monitor Restart LoadBalance Unsupported)
   if(group STREQUAL "Pour")
     set(_filter "Layouts/DemMpiPour.*")
   else()

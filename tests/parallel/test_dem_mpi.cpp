@@ -244,6 +244,28 @@ TEST(DemMpi, RestartFromTwoRanksContinuesOnOne) {
   fs::remove_all(split);
 }
 
+// Dynamic load balance (DLB_DT, DLB_IMBALANCE): the METIS map of the initial lattice (spread
+// over the box) is out of balance once the bed has settled at the bottom; the check at 0.02 s
+// re-partitions (logged with the imbalance before and after), and the trajectories are those
+// of the serial run as for the fixed maps (the re-partition is a global rebuild onto a new map).
+TEST(DemMpi, LoadBalanceRepartitionsAndKeepsTheTrajectories) {
+  const Particles& reference = serial_reference();
+  const fs::path dir = fresh_dir("np2_metis_dlb");
+  const RunResult r = run_case(dir, 2, {"DOMAIN_DECOMPOSITION=METIS", "DLB_DT=0.01", "DLB_IMBALANCE=1.05"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string log = slurp(dir / "POUR.LOG");
+  EXPECT_NE(log.find("load check at t = 1.000000E-02 s"), std::string::npos) << log;
+  const std::size_t at = log.find("re-partitioned (METIS), now 2 ranks");
+  ASSERT_NE(at, std::string::npos) << log;
+  // The imbalance after the re-partition (the last figure of that line) is below the threshold.
+  const std::string line = log.substr(at, log.find('\n', at) - at);
+  const std::size_t figure = line.rfind("imbalance max/mean ");
+  ASSERT_NE(figure, std::string::npos) << line;
+  EXPECT_LT(std::stod(line.substr(figure + 19)), 1.05) << line;
+  expect_same(reference, read_snapshot(final_snapshot(dir)), "np2_metis_dlb");
+  fs::remove_all(dir);
+}
+
 // Cases the parallel path does not support stop before work at 2 ranks: exit 1, a message.
 TEST(DemMpi, UnsupportedCasesStopCleanly) {
   {

@@ -8,13 +8,8 @@ namespace {
 constexpr const char* kPar = "parallel";
 
 // Why an accepted MFIX keyword has no effect here (shown with the warning).
-// NODESI/J/K and DOMAIN_DECOMPOSITION decompose the pure granular DEM on several ranks
-// (model/parallel/dem_parallel.h; a 1-rank run ignores them). The load-balance keywords are
-// read by model/parallel but not yet acted on by the solver: setting them is an error rather
-// than a silent no-op.
-constexpr const char* kNotWired =
-    "model/parallel reads it, but the parallel DEM does not re-balance yet (docs/parallel.md)";
-
+// NODESI/J/K, DOMAIN_DECOMPOSITION and the load balance (DLB_DT, DLB_IMBALANCE) decompose the
+// parallel DEM (model/parallel/dem_parallel.h; a 1-rank run ignores them).
 constexpr const char* kPartition =
     "TriboFIX partitions with NODESI/NODESJ/NODESK (or METIS); this MFIX tuning option has no "
     "effect";
@@ -45,7 +40,7 @@ const tfx_keyword_spec kTable[] = {
      .default_value = "1.2", .range = "[1,)", .allowed = "", .category = kPar,
      .doc = "Re-partition (METIS) at a DLB_DT check when max/mean particles per rank exceeds this "
             "(TriboFIX)",
-     .status = TFX_KW_NOT_IMPLEMENTED, .note = kNotWired, .flags = 0, .accepted = nullptr},
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DLB_NODESI", .type = TFX_KW_INTEGER, .shape = "1:100", .unit = "",
      .default_value = "0", .range = "[0,)", .allowed = "", .category = kPar,
      .doc = "Blocks in x of candidate layout n tried by dynamic load balancing (see DLB_DT)",
