@@ -15,8 +15,8 @@ namespace tribofix::des::io {
 namespace {
 
 constexpr const char* kSuffix = "_particles_";
-constexpr const char* kVertices = "vertices";
-constexpr const char* kXdmfGroup = "xdmf";
+constexpr const char* kVertices = kSnapshotVertices;
+constexpr const char* kXdmfGroup = kSnapshotXdmfGroup;
 
 struct FixedVector {
   const char* name;
@@ -27,14 +27,8 @@ constexpr FixedVector kFixedVectors[] = {
     {"force", Real::FX},   {"torque", Real::TX},
 };
 
-// Datasets with the column indices they take values from.
-struct Planned {
-  SnapshotDataset dataset;
-  std::vector<std::size_t> indices;  // real columns, or the integer column
-};
-
-std::vector<Planned> plan(const ParticleStore& store) {
-  std::vector<Planned> out;
+std::vector<SnapshotColumns> plan(const ParticleStore& store) {
+  std::vector<SnapshotColumns> out;
   std::vector<bool> used(store.real_column_count(), false);
   std::map<std::string, std::size_t> by_name;
   for (std::size_t c = 0; c < store.real_column_count(); ++c) by_name[store.real_column_name(c)] = c;
@@ -42,7 +36,7 @@ std::vector<Planned> plan(const ParticleStore& store) {
   for (std::size_t c = 0; c < store.real_column_count(); ++c) {
     if (used[c]) continue;
     const std::string& name = store.real_column_name(c);
-    Planned p;
+    SnapshotColumns p;
     for (const FixedVector& v : kFixedVectors) {
       if (c == static_cast<std::size_t>(v.first)) {
         p.dataset.name = v.name;
@@ -71,7 +65,7 @@ std::vector<Planned> plan(const ParticleStore& store) {
     out.push_back(std::move(p));
   }
   for (std::size_t c = 0; c < store.int_column_count(); ++c) {
-    Planned p;
+    SnapshotColumns p;
     p.dataset.name = store.int_column_name(c);
     p.dataset.columns = {p.dataset.name};
     p.dataset.integer = true;
@@ -79,7 +73,7 @@ std::vector<Planned> plan(const ParticleStore& store) {
     out.push_back(std::move(p));
   }
   std::map<std::string, std::string> seen;
-  for (const Planned& p : out) {
+  for (const SnapshotColumns& p : out) {
     const std::string& n = p.dataset.name;
     if (n.empty() || n.find('/') != std::string::npos || n == kXdmfGroup)
       throw std::runtime_error("particle column '" + p.dataset.columns.front() +
@@ -131,9 +125,13 @@ std::string data_item(const std::string& file, const std::string& dataset, std::
 
 }  // namespace
 
+std::vector<SnapshotColumns> snapshot_columns(const ParticleStore& store) { return plan(store); }
+
+std::string join_snapshot_lines(const std::vector<std::string>& items) { return join_lines(items); }
+
 std::vector<SnapshotDataset> snapshot_layout(const ParticleStore& store) {
   std::vector<SnapshotDataset> out;
-  for (Planned& p : plan(store)) out.push_back(std::move(p.dataset));
+  for (SnapshotColumns& p : plan(store)) out.push_back(std::move(p.dataset));
   return out;
 }
 
@@ -303,9 +301,7 @@ bool SnapshotWriter::maybe_write(const ParticleStore& store, double time, double
   return true;
 }
 
-namespace {
-
-void write_grid(hid_t root, const GridSnapshot& grid, SnapshotRecord& record) {
+void write_snapshot_grid(hid_t root, const GridSnapshot& grid, SnapshotRecord& record) {
   h5::Handle group = h5::create_group(root, grid.group);
   std::size_t cells = 1;
   for (std::size_t a = 0; a < 3; ++a) {
@@ -328,10 +324,8 @@ void write_grid(hid_t root, const GridSnapshot& grid, SnapshotRecord& record) {
   record.grid_fields = std::move(names);
 }
 
-}  // namespace
-
 std::filesystem::path SnapshotWriter::write(const ParticleStore& store, double time, long nstep) {
-  const std::vector<Planned> planned = plan(store);
+  const std::vector<SnapshotColumns> planned = plan(store);
   const std::size_t n = store.size();
   SnapshotRecord record;
   record.number = next_number_;
@@ -351,7 +345,7 @@ std::filesystem::path SnapshotWriter::write(const ParticleStore& store, double t
       h5::write_attribute(root, "count", static_cast<std::int64_t>(n));
       h5::write_attribute(root, "run_name", run_name_);
       std::vector<std::string> names;
-      for (const Planned& p : planned) {
+      for (const SnapshotColumns& p : planned) {
         const std::string& name = p.dataset.name;
         if (p.dataset.integer) {
           const hsize_t dims[1] = {n};
@@ -380,7 +374,7 @@ std::filesystem::path SnapshotWriter::write(const ParticleStore& store, double t
       const hsize_t dims[1] = {n};
       h5::write_dataset(xdmf.get(), kVertices, H5T_NATIVE_INT64, vertices.data(), dims);
       if (grid_source_)
-        if (const std::optional<GridSnapshot> grid = grid_source_()) write_grid(root, *grid, record);
+        if (const std::optional<GridSnapshot> grid = grid_source_()) write_snapshot_grid(root, *grid, record);
       if (H5Fflush(root, H5F_SCOPE_GLOBAL) < 0) throw h5::Error("cannot flush");
     }
     commit_file(temporary, target);
@@ -394,6 +388,20 @@ std::filesystem::path SnapshotWriter::write(const ParticleStore& store, double t
   ++next_number_;
   write_index();
   return target;
+}
+
+std::filesystem::path SnapshotWriter::next_temporary_path() const { return temporary_path(snapshot_path(next_number_)); }
+
+void SnapshotWriter::commit_written(SnapshotRecord record, double time, double dt) {
+  record.number = next_number_;
+  const std::filesystem::path target = snapshot_path(record.number);
+  record.file = target.filename().string();
+  commit_file(temporary_path(target), target);
+  entries_.push_back(xdmf_grid(record));
+  records_.push_back(std::move(record));
+  ++next_number_;
+  write_index();
+  clock_.done(time, dt);
 }
 
 void SnapshotWriter::write_index() const {

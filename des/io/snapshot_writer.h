@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <hdf5.h>
+
 #include "des/io/output_clock.h"
 #include "des/particle_store.h"
 #include "model/input/deck.h"
@@ -68,6 +70,21 @@ struct SnapshotRecord {
 // columns would make datasets of the same name).
 std::vector<SnapshotDataset> snapshot_layout(const ParticleStore& store);
 
+// A dataset with the store column indices it takes its values from (real columns; for an
+// integer dataset the one integer column): what a writer of the format needs.
+struct SnapshotColumns {
+  SnapshotDataset dataset;
+  std::vector<std::size_t> indices;
+};
+std::vector<SnapshotColumns> snapshot_columns(const ParticleStore& store);
+
+// Pieces of the file format shared with the parallel writer (model/parallel/parallel_snapshot.h).
+inline constexpr const char* kSnapshotXdmfGroup = "xdmf";
+inline constexpr const char* kSnapshotVertices = "vertices";
+std::string join_snapshot_lines(const std::vector<std::string>& items);  // attribute lists
+// Writes grid as the group grid.group of root and fills record's grid fields.
+void write_snapshot_grid(hid_t root, const GridSnapshot& grid, SnapshotRecord& record);
+
 // PART_SNAPSHOT_DT, when defined.
 std::optional<double> snapshot_interval(const input::Deck& deck);
 
@@ -90,6 +107,13 @@ class SnapshotWriter {
 
   // A grid written with every snapshot from now on (CFD-DEM: the gas fields at that time).
   void set_grid_source(GridSource source) { grid_source_ = std::move(source); }
+
+  // For a snapshot file written elsewhere (the parallel runs' collective writer): the temporary
+  // path to write the next snapshot to, then commit_written with its record (number and file
+  // are filled in here), which renames it into place, adds it to the index and advances the
+  // clock as maybe_write does.
+  std::filesystem::path next_temporary_path() const;
+  void commit_written(SnapshotRecord record, double time, double dt);
 
   const std::vector<SnapshotRecord>& snapshots() const { return records_; }
   std::filesystem::path index_path() const;

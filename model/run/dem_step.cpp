@@ -14,6 +14,7 @@
 #include "des/particle_source.h"
 #include "des/wall_charge.h"
 #include "model/parallel/dem_parallel.h"
+#include "model/parallel/parallel_snapshot.h"
 #include "model/run/usr_context.h"
 
 namespace tribofix::run {
@@ -206,8 +207,11 @@ class DemStep final : public StepStage {
                           " substeps without gas coupling, done (TIME unchanged)");
     }
 
-    // Parallel runs: the files are written by rank 0 from the gathered particles.
+    // Parallel runs: rank 0 keeps the index, the monitor and the VTK files; every rank writes
+    // its particles into the snapshots (write_outputs_parallel).
     const bool writer = !parallel_ || parallel_->root();
+    snapshot_run_name_ = ctx->run_name;
+    if (link_) snapshot_grid_ = link_->gas_snapshot_source();
     std::string error;
     try {
       if (writer) {
@@ -403,18 +407,38 @@ class DemStep final : public StepStage {
   // on rank 0 when one is due (rank 0's clocks decide).
   void write_outputs_parallel(double time, double dt, long nstep) {
     const parallel::DemTotals totals = parallel_->totals(*solver_);
+    // Rank 0's clocks decide: bit 1 a snapshot (written collectively by every rank), bit 2 a
+    // VTK file (written by rank 0 from the particles gathered there, as MFIX does).
     int due = 0;
+    std::string temporary;
     if (parallel_->root()) {
-      due = snapshots_->clock().due(time, dt) ? 1 : 0;
-      for (const des::io::VtpSeries& series : vtp_->series()) due = due || series.clock().due(time, dt) ? 1 : 0;
+      if (snapshots_->clock().due(time, dt)) {
+        due |= 1;
+        temporary = snapshots_->next_temporary_path().string();
+      }
+      for (const des::io::VtpSeries& series : vtp_->series())
+        if (series.clock().due(time, dt)) due |= 2;
     }
     MPI_Bcast(&due, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (due) parallel_->gather(solver_->particles(), gathered_);
-    if (!parallel_->root()) return;
-    if (due) {
-      snapshots_->maybe_write(gathered_, time, dt, nstep);
-      vtp_->maybe_write(gathered_, time, dt);
+    if (due & 1) {
+      long length = static_cast<long>(temporary.size());
+      MPI_Bcast(&length, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+      temporary.resize(static_cast<std::size_t>(length));
+      MPI_Bcast(temporary.data(), static_cast<int>(length), MPI_CHAR, 0, MPI_COMM_WORLD);
+      std::string error;
+      des::io::SnapshotRecord record;
+      try {
+        record = parallel::write_snapshot_collective(MPI_COMM_WORLD, temporary, solver_->particles(), parallel_->owned(),
+                                                     time, nstep, snapshot_run_name_, snapshot_grid_);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      if (!parallel_->agree(error.empty())) throw std::runtime_error(parallel_->failure_text(error));
+      if (parallel_->root()) snapshots_->commit_written(std::move(record), time, dt);
     }
+    if (due & 2) parallel_->gather(solver_->particles(), gathered_);
+    if (!parallel_->root()) return;
+    if (due & 2) vtp_->maybe_write(gathered_, time, dt);
     monitor_->set("particles", totals.particles);
     monitor_->set("kinetic_energy", totals.kinetic_energy);
     monitor_->set("max_overlap_over_diameter", 0.5 * totals.max_overlap_ratio);
@@ -508,6 +532,8 @@ class DemStep final : public StepStage {
   std::unique_ptr<des::io::ParticleRestartSection> write_section_;
   std::unique_ptr<des::DemSolver> solver_;
   std::unique_ptr<des::io::SnapshotWriter> snapshots_;
+  std::string snapshot_run_name_;             // for the collective snapshots (every rank)
+  des::io::GridSource snapshot_grid_;    // CFD-DEM: the gas fields of the snapshots (every rank)
   std::unique_ptr<des::io::VtpOutput> vtp_;
   std::unique_ptr<des::io::MonitorCsv> monitor_;
   std::unique_ptr<des::PairLists> pair_lists_;

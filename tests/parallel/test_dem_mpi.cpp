@@ -244,6 +244,68 @@ TEST(DemMpi, RestartFromTwoRanksContinuesOnOne) {
   fs::remove_all(split);
 }
 
+// The snapshots of a parallel run are written collectively (every rank its owned rows, no
+// gather) in the serial format: the XDMF index is the same text, every snapshot has the same
+// datasets with the same shapes and attributes, xdmf/vertices is 0..n-1, and the particles are
+// the serial run's (sorted by id: the file holds rank 0's rows, then rank 1's).
+TEST(DemMpi, SnapshotsHaveTheSerialFormat) {
+  const fs::path serial = fresh_dir("snapshot_serial");
+  const fs::path parallel = fresh_dir("snapshot_np2");
+  ASSERT_EQ(run_case(serial, 0, {"TSTOP=0.03", "PART_SNAPSHOT_DT=0.01"}).exit_code, 0);
+  const RunResult r = run_case(parallel, 2, {"TSTOP=0.03", "PART_SNAPSHOT_DT=0.01", "NODESI=2", "NODESJ=1"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(slurp(serial / "POUR_particles.xmf"), slurp(parallel / "POUR_particles.xmf"));
+  for (int number = 0; number <= 3; ++number) {
+    char name[40];
+    std::snprintf(name, sizeof name, "POUR_particles_%06d.h5", number);
+    ASSERT_TRUE(fs::exists(parallel / name)) << name;
+    const hid_t a = H5Fopen((serial / name).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t b = H5Fopen((parallel / name).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(a, 0);
+    ASSERT_GE(b, 0);
+    H5G_info_t info_a{}, info_b{};
+    H5Gget_info(a, &info_a);
+    H5Gget_info(b, &info_b);
+    EXPECT_EQ(info_a.nlinks, info_b.nlinks) << name;
+    for (hsize_t k = 0; k < info_a.nlinks; ++k) {
+      char link[128] = {};
+      H5Lget_name_by_idx(a, ".", H5_INDEX_NAME, H5_ITER_INC, k, link, sizeof link, H5P_DEFAULT);
+      if (std::string(link) == "xdmf") continue;
+      const hid_t da = H5Dopen2(a, link, H5P_DEFAULT), db = H5Dopen2(b, link, H5P_DEFAULT);
+      ASSERT_GE(db, 0) << name << ": no dataset " << link;
+      const hid_t sa = H5Dget_space(da), sb = H5Dget_space(db);
+      hsize_t dims_a[2] = {0, 0}, dims_b[2] = {0, 0};
+      EXPECT_EQ(H5Sget_simple_extent_dims(sa, dims_a, nullptr), H5Sget_simple_extent_dims(sb, dims_b, nullptr)) << link;
+      EXPECT_EQ(dims_a[0], dims_b[0]) << link;
+      EXPECT_EQ(dims_a[1], dims_b[1]) << link;
+      H5Sclose(sa);
+      H5Sclose(sb);
+      H5Dclose(da);
+      H5Dclose(db);
+    }
+    for (const char* attribute : {"count", "nstep", "format_version"}) {
+      long long va = -1, vb = -2;
+      const hid_t xa = H5Aopen(a, attribute, H5P_DEFAULT), xb = H5Aopen(b, attribute, H5P_DEFAULT);
+      H5Aread(xa, H5T_NATIVE_LLONG, &va);
+      H5Aread(xb, H5T_NATIVE_LLONG, &vb);
+      H5Aclose(xa);
+      H5Aclose(xb);
+      EXPECT_EQ(va, vb) << name << ": " << attribute;
+    }
+    const auto vertices = read_dataset<long long>(b, "xdmf/vertices", H5T_NATIVE_LLONG);
+    std::vector<long long> expected(vertices.size());
+    std::iota(expected.begin(), expected.end(), 0LL);
+    EXPECT_EQ(vertices, expected) << name;
+    H5Fclose(a);
+    H5Fclose(b);
+    expect_same(read_snapshot(serial / name), read_snapshot(parallel / name), std::string("snapshot ") + name);
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(parallel))  // renamed into place, none left
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  fs::remove_all(serial);
+  fs::remove_all(parallel);
+}
+
 // Dynamic load balance (DLB_DT, DLB_IMBALANCE): the METIS map of the initial lattice (spread
 // over the box) is out of balance once the bed has settled at the bottom; the check at 0.02 s
 // re-partitions (logged with the imbalance before and after), and the trajectories are those
