@@ -235,6 +235,11 @@ void NeighborList::build_pairs(const ParticleStore& store) {
   offsets_[0] = 0;
   partners_.clear();
   for (std::size_t i = 0; i < n; ++i) {
+    // A pair is listed under its lower row: rows from paired_rows_ on pair only among themselves.
+    if (i >= paired_rows_) {
+      offsets_[i + 1] = static_cast<std::uint32_t>(partners_.size());
+      continue;
+    }
     const std::uint32_t c = cell_of_[i];
     const std::uint32_t cx = c % nx, cy = (c / nx) % ny, cz = c / nx / ny;
     const std::uint32_t x_lo = cx > 0 ? cx - 1 : 0, x_hi = cx + 1 < nx ? cx + 1 : cx;

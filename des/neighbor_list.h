@@ -66,6 +66,10 @@ class NeighborList {
   // list itself at the displacement rule and skips the list's own test, so a build in between
   // would leave the list without that guarantee: it sets 0.
   void set_rebuild_interval(long interval) { settings_.rebuild_interval = interval; }
+  // Only pairs with at least one of the rows [0, rows) (default: all rows). The parallel DEM
+  // keeps copies of foreign particles (ghosts) after its own rows: a pair of two ghosts is
+  // computed by their owners, so listing it would only cost time.
+  void set_paired_rows(std::size_t rows) { paired_rows_ = rows; }
   // Rebuilds when needed (displacement > skin/2, or the interval); true when it rebuilt.
   bool update(ParticleStore& store, const SearchBox& box, long substep);
   // For a caller that moves the particles block by block (the DEM's fused sweep) and so can
@@ -97,6 +101,7 @@ class NeighborList {
   long builds_since_sort_ = 0;  // 0: the next build sorts
   bool built_ = false;
   std::size_t n_built_ = 0;            // particle count at the last build
+  std::size_t paired_rows_ = static_cast<std::size_t>(-1);  // set_paired_rows
   long last_build_substep_ = 0;        // substep of the last build (set by update())
   bool substep_unknown_ = true;        // build() was called directly: take the next substep
   // The arrays the DEM sweep streams every substep: huge pages for large lists.

@@ -220,6 +220,7 @@ void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
   sort_owned(store);
   ghosts_ = std::make_unique<GhostParticles>(comm_, map_, grid_, store, distance_);
   setup_exchange();
+  solver.neighbors().set_paired_rows(ghosts_->owned());  // no ghost-ghost pairs
   solver.neighbors().build(store, solver.domain().search_box());
   const std::size_t owned = ghosts_->owned();
   const double *x = store.real(des::Real::X), *y = store.real(des::Real::Y), *z = store.real(des::Real::Z);
