@@ -33,6 +33,7 @@ bool WallCharges::configure(const Domain& domain, std::array<int, 3> cells) {
     faces_.push_back(face);
   }
   charge_.assign(centres_.size() / 3, 0.0);
+  pending_.assign(charge_.size(), 0.0);
   if (has_restored_) {
     if (restored_.size() != charge_.size()) return false;
     charge_ = restored_;
@@ -50,11 +51,17 @@ bool WallCharges::deposit(int number, const double point[3], double charge) {
       index[k] = std::clamp(std::isfinite(cell) ? static_cast<int>(std::clamp(cell, -1.0, 1e9)) : 0, 0,
                             face.cells[k] - 1);
     }
-    charge_[face.first + static_cast<std::size_t>(index[1]) * static_cast<std::size_t>(face.cells[0]) +
-            static_cast<std::size_t>(index[0])] += charge;
+    const std::size_t cell = face.first + static_cast<std::size_t>(index[1]) * static_cast<std::size_t>(face.cells[0]) +
+                             static_cast<std::size_t>(index[0]);
+    (deferred_ ? pending_ : charge_)[cell] += charge;
     return true;
   }
   return false;
+}
+
+void WallCharges::set_deferred(bool deferred) {
+  deferred_ = deferred;
+  pending_.assign(charge_.size(), 0.0);
 }
 
 double WallCharges::total() const { return std::accumulate(charge_.begin(), charge_.end(), 0.0); }

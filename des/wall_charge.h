@@ -5,7 +5,9 @@
 #pragma once
 
 #include <array>
+#include <algorithm>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "des/domain.h"
@@ -22,6 +24,17 @@ class WallCharges final : public tribofix::io::RestartSection {
   // Adds charge (C) to the cell of wall `number` under point; false when there is no such wall.
   bool deposit(int number, const double point[3], double charge);
   double total() const;
+  // Several ranks: deposits go to a per-rank buffer until merge(sum_over_ranks) adds every rank's
+  // (sum_over_ranks replaces the buffer by its sum over the ranks, the same bits on every rank),
+  // so the field is the same on every rank after each merge. Collective; off on one rank.
+  void set_deferred(bool deferred);
+  template <class SumOverRanks>
+  void merge(SumOverRanks&& sum_over_ranks) {
+    if (!deferred_) return;
+    sum_over_ranks(std::span<double>(pending_));
+    for (std::size_t c = 0; c < charge_.size(); ++c) charge_[c] += pending_[c];
+    std::fill(pending_.begin(), pending_.end(), 0.0);
+  }
   std::size_t cell_count() const { return charge_.size(); }
   const std::vector<double>& centres() const { return centres_; }  // 3 per cell, on the wall plane
   const std::vector<double>& charges() const { return charge_; }
@@ -42,6 +55,8 @@ class WallCharges final : public tribofix::io::RestartSection {
   std::vector<double> centres_;
   std::vector<double> charge_;
   std::vector<double> restored_;
+  std::vector<double> pending_;  // deferred: this rank's deposits since the last merge
+  bool deferred_ = false;
   bool has_restored_ = false;
 };
 

@@ -33,24 +33,29 @@ inline void declare_charge_monitors(tfx_context* ctx) {
     tfx_monitor_add(ctx, name);
 }
 
+// Over the owned particles, global sums (COLLECTIVE on several ranks: tfx_allreduce_sum; every
+// rank publishes the same values, rank 0 writes them).
 inline void publish_charge_monitors(tfx_context* ctx) {
   const double* q = tfx_particle_column(ctx, kChargeColumn);
   const double* m = tfx_particle_column(ctx, "mass");
-  const std::size_t n = tfx_particle_count(ctx);
-  double sum = 0.0, sum_abs = 0.0, sum_qm = 0.0;
-  for (std::size_t i = 0; q && i < n; ++i) {
-    sum += q[i];
-    sum_abs += std::fabs(q[i]);
-    sum_qm += q[i] / m[i];
+  const std::size_t owned = tfx_owned_particle_count(ctx);
+  double sums[4] = {static_cast<double>(owned), 0.0, 0.0, 0.0};  // count, sum q, sum |q|, sum q/m
+  for (std::size_t i = 0; q && i < owned; ++i) {
+    sums[1] += q[i];
+    sums[2] += std::fabs(q[i]);
+    sums[3] += q[i] / m[i];
   }
-  const double mean = n ? sum / static_cast<double>(n) : 0.0;
+  tfx_allreduce_sum(ctx, sums, 4);
+  const double n = sums[0];
+  const double mean = n > 0.0 ? sums[1] / n : 0.0;
   double variance = 0.0;
-  for (std::size_t i = 0; q && i < n; ++i) variance += (q[i] - mean) * (q[i] - mean);
+  for (std::size_t i = 0; q && i < owned; ++i) variance += (q[i] - mean) * (q[i] - mean);
+  tfx_allreduce_sum(ctx, &variance, 1);
   tfx_monitor_set(ctx, "charge_mean", mean);
-  tfx_monitor_set(ctx, "charge_std", n ? std::sqrt(variance / static_cast<double>(n)) : 0.0);
-  tfx_monitor_set(ctx, "charge_abs_mean", n ? sum_abs / static_cast<double>(n) : 0.0);
-  tfx_monitor_set(ctx, "charge_to_mass_mean", n ? sum_qm / static_cast<double>(n) : 0.0);
-  tfx_monitor_set(ctx, "charge_particles_total", sum);
+  tfx_monitor_set(ctx, "charge_std", n > 0.0 ? std::sqrt(variance / n) : 0.0);
+  tfx_monitor_set(ctx, "charge_abs_mean", n > 0.0 ? sums[2] / n : 0.0);
+  tfx_monitor_set(ctx, "charge_to_mass_mean", n > 0.0 ? sums[3] / n : 0.0);
+  tfx_monitor_set(ctx, "charge_particles_total", sums[1]);
   tfx_monitor_set(ctx, "charge_wall_total", tfx_wall_charge_total(ctx));
 }
 

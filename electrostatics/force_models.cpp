@@ -131,9 +131,18 @@ class ElectrostaticForces final : public usr::Module {
       r_max = std::max(r_max, v.r[i]);
       r_min = std::min(r_min, v.r[i]);
     }
+    // Several ranks: the radii and the count of the whole run, so every rank decides alike.
+    double global[3] = {r_max, -r_min, static_cast<double>(v.n)};
+    if (tfx_rank_count(ctx) > 1) {
+      global[2] = static_cast<double>(tfx_owned_particle_count(ctx));
+      tfx_allreduce_max(ctx, global, 3);
+      r_max = global[0];
+      r_min = -global[1];
+    }
+    const bool any = global[2] > 0.0;
     const double moved = s_.refresh_displacement * 2.0 * r_min;
-    evaluate_beyond2_ = v.n > 0 ? moved * moved : 0.0;
-    if (!s_.all_pairs && v.n > 0) {
+    evaluate_beyond2_ = any ? moved * moved : 0.0;
+    if (!s_.all_pairs && any) {
       // Every pair with h < cutoff (r_i + r_j) has a gap below (cutoff - 1) 2 r_max.
       pair_list_ = tfx_pair_list_open(ctx, (s_.cutoff - 1.0) * 2.0 * r_max);
       if (pair_list_ < 0) tfx_fail(ctx, "DES_ES_MODEL: the DEM could not provide a pair list for DES_ES_CUTOFF");
@@ -165,7 +174,24 @@ class ElectrostaticForces final : public usr::Module {
     // applies the new field. Each is redone after its interval or as soon as a particle moved
     // its displacement limit, whichever comes first.
     bool refreshed = false;
-    if (far && (!lr_done_ || since_refresh_ >= s_.lr_interval || moved_beyond(column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_))) {
+    // Several ranks: both displacement tests over the owned particles, decided for all ranks by
+    // one reduction (the far-field refresh is collective, and a pair's forces must be fresh on
+    // both of its ranks at once).
+    bool parallel = tfx_rank_count(ctx) > 1, lr_moved = false, sr_moved = false;
+    if (parallel) {
+      const std::size_t owned = tfx_owned_particle_count(ctx);
+      double moved[2] = {far && lr_done_ && since_refresh_ < s_.lr_interval &&
+                                 moved_beyond(column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_, owned)
+                             ? 1.0 : 0.0,
+                         sr_done_ && since_evaluation_ < s_.interval &&
+                                 moved_beyond(column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_, owned)
+                             ? 1.0 : 0.0};
+      tfx_allreduce_max(ctx, moved, 2);
+      lr_moved = moved[0] != 0.0;
+      sr_moved = moved[1] != 0.0;
+    }
+    if (far && (!lr_done_ || since_refresh_ >= s_.lr_interval ||
+                (parallel ? lr_moved : moved_beyond(column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_, v.n)))) {
       if (s_.model == Model::DipolePoisson) refresh_poisson(ctx, v);
       else refresh_cell_field(ctx, v);
       remember_positions(ctx, kRefreshedAtColumns, v);
@@ -174,7 +200,7 @@ class ElectrostaticForces final : public usr::Module {
       refreshed = true;
     }
     if (!sr_done_ || refreshed || since_evaluation_ >= s_.interval ||
-        moved_beyond(column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_)) {
+        (parallel ? sr_moved : moved_beyond(column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_, v.n))) {
       evaluate(ctx, v);
       if (!warned_flying_) warn_if_flying(ctx, v);
       remember_positions(ctx, kEvaluatedAtColumns, v);
@@ -226,10 +252,10 @@ class ElectrostaticForces final : public usr::Module {
   static ColumnSet column_set(tfx_context* ctx, const char* const names[3]) {
     return {{tfx_particle_column(ctx, names[0]), tfx_particle_column(ctx, names[1]), tfx_particle_column(ctx, names[2])}};
   }
-  // Whether any particle moved more than sqrt(beyond2) since the positions in `at`.
-  static bool moved_beyond(const ColumnSet& at, const View& v, double beyond2) {
+  // Whether any of the first n particles moved more than sqrt(beyond2) since the positions in `at`.
+  static bool moved_beyond(const ColumnSet& at, const View& v, double beyond2, std::size_t n) {
     if (!at.c[0] || !at.c[1] || !at.c[2]) return true;
-    for (std::size_t i = 0; i < v.n; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const double dx = v.x[0][i] - at.c[0][i], dy = v.x[1][i] - at.c[1][i], dz = v.x[2][i] - at.c[2][i];
       if (dx * dx + dy * dy + dz * dz > beyond2) return true;
     }
@@ -275,20 +301,26 @@ class ElectrostaticForces final : public usr::Module {
       }
     }
     if (s_.all_pairs) {
-      for (std::size_t i = 0; i < v.n; ++i) sweep_row(v, i, nullptr, i + 1, v.n, correct);
+      for (std::size_t i = 0; i < v.n; ++i) sweep_row(v, i, nullptr, i + 1, v.n, correct, v.n);
     } else if (pair_list_ >= 0) {
       const uint32_t* offsets = nullptr;
       const uint32_t* partners = nullptr;
       tfx_pair_list_get(ctx, pair_list_, &offsets, &partners);
+      // Several ranks: the pairs with an owned particle (rows [0, owned)); a ghost's row keeps
+      // only its owned partners (ghost-ghost pairs are their owners' business).
+      const std::size_t owned = tfx_owned_particle_count(ctx);
       if (offsets)
-        for (std::size_t i = 0; i < v.n; ++i) sweep_row(v, i, partners, offsets[i], offsets[i + 1], correct);
+        for (std::size_t i = 0; i < v.n; ++i)
+          sweep_row(v, i, partners, offsets[i], offsets[i + 1], correct, i < owned ? v.n : owned);
     }
     if (s_.wall != WallImage::None) wall_images(ctx, v);
   }
 
   // Particle i against partners[first..last) (or the indices first..last when partners is null).
   // The scalar force is > 0 for repulsion; i's share is summed in registers, j's written directly.
-  void sweep_row(View& v, std::size_t i, const uint32_t* partners, std::size_t first, std::size_t last, bool correct) {
+  // Partners j >= partner_limit are skipped (a ghost row's ghost partners).
+  void sweep_row(View& v, std::size_t i, const uint32_t* partners, std::size_t first, std::size_t last, bool correct,
+                 std::size_t partner_limit) {
     const double xi = v.x[0][i], yi = v.x[1][i], zi = v.x[2][i], qi = v.q[i], ri = v.r[i], ai = alpha_[i];
     const double cutoff = s_.cutoff;
     const bool coulomb = s_.model == Model::Coulomb;
@@ -301,6 +333,7 @@ class ElectrostaticForces final : public usr::Module {
     double* srz = v.sr[2];
     for (std::size_t slot = first; slot < last; ++slot) {
       const std::size_t j = partners ? partners[slot] : slot;
+      if (j >= partner_limit) continue;
       const double qj = v.q[j];
       if (qi == 0.0 && qj == 0.0) continue;  // neutral pairs feel nothing in either model
       const double dx = v.x[0][j] - xi, dy = v.x[1][j] - yi, dz = v.x[2][j] - zi;
@@ -448,12 +481,21 @@ class ElectrostaticForces final : public usr::Module {
   }
 
   // Seed eqs. 9-10: the cell charges of particles and walls, and the field of the cells.
+  // Several ranks (COLLECTIVE): every rank adds its owned particles, the cell sums are summed
+  // over the ranks (the same bits everywhere) and every rank computes the whole field
+  // redundantly: a replicated far field (the grid is small); a distributed one is a later step.
   void refresh_cell_field(tfx_context* ctx, View& v) {
     field_.clear();
-    for (std::size_t i = 0; i < v.n; ++i) {
+    const std::size_t owned = tfx_owned_particle_count(ctx);
+    for (std::size_t i = 0; i < owned; ++i) {
       const double xi[3] = {v.x[0][i], v.x[1][i], v.x[2][i]};
       if (v.q[i] != 0.0) field_.add_charge(xi, v.q[i]);
       field_.mark_target(field_.cell_of(xi));
+    }
+    if (tfx_rank_count(ctx) > 1) {
+      std::vector<double> sources = field_.sources();
+      tfx_allreduce_sum(ctx, sources.data(), sources.size());
+      field_.set_sources(sources);
     }
     const double* centres = nullptr;
     const double* charges = nullptr;
@@ -475,7 +517,8 @@ class ElectrostaticForces final : public usr::Module {
     if (g_norm == 0.0) g_norm = kStandardGravity;
     const bool far = has_far_field() && v.lr[0] && v.lr[1] && v.lr[2];
     double ratio_max = 0.0;
-    for (std::size_t i = 0; i < v.n; ++i) {
+    const std::size_t owned = tfx_owned_particle_count(ctx);  // a ghost row holds a partial force
+    for (std::size_t i = 0; i < owned; ++i) {
       double f2 = 0.0;
       for (std::size_t a = 0; a < 3; ++a) {
         const double f = v.sr[a][i] + (far ? v.lr[a][i] : 0.0);
@@ -510,7 +553,8 @@ class ElectrostaticForces final : public usr::Module {
     if (g_norm == 0.0) g_norm = kStandardGravity;
     const bool far = has_far_field() && v.lr[0] && v.lr[1] && v.lr[2];
     double ratio = 0.0, ratio_max = 0.0, sr_sum = 0.0, lr_sum = 0.0;
-    for (std::size_t i = 0; i < v.n; ++i) {
+    const std::size_t owned = tfx_owned_particle_count(ctx);
+    for (std::size_t i = 0; i < owned; ++i) {
       double total[3], sr2 = 0.0, lr2 = 0.0;
       for (std::size_t a = 0; a < 3; ++a) {
         const double lr = far ? v.lr[a][i] : 0.0;
@@ -524,7 +568,14 @@ class ElectrostaticForces final : public usr::Module {
       sr_sum += std::sqrt(sr2);
       lr_sum += std::sqrt(lr2);
     }
-    const double n = v.n ? static_cast<double>(v.n) : 1.0;
+    // Several ranks: global sums and the maximum (COLLECTIVE; no-ops on one rank).
+    double sums[4] = {static_cast<double>(owned), ratio, sr_sum, lr_sum};
+    tfx_allreduce_sum(ctx, sums, 4);
+    tfx_allreduce_max(ctx, &ratio_max, 1);
+    ratio = sums[1];
+    sr_sum = sums[2];
+    lr_sum = sums[3];
+    const double n = sums[0] > 0.0 ? sums[0] : 1.0;
     tfx_monitor_set(ctx, "fes_over_weight_mean", ratio / n);
     tfx_monitor_set(ctx, "fes_over_weight_max", ratio_max);
     if (ratio_max > kFlyingRatio && !warned_flying_) warn_flying(ctx, ratio_max);
@@ -570,6 +621,15 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
     tfx_fail(ctx, "DES_ES_MODEL needs DEM particles (SOLIDS_MODEL(1) = 'DEM')");
     return nullptr;
   }
+  // Several ranks: the models whose far part needs every particle on every rank are not parallel.
+  if (tfx_rank_count(ctx) > 1 && (settings.all_pairs || settings.model == Model::DipolePoisson)) {
+    tfx_fail(ctx, settings.all_pairs ? "DES_ES_PAIRS = 'ALL' is not parallel (every pair needs every particle on every "
+                                       "rank): use 'CUTOFF' or run on 1 rank"
+                                     : "DES_ES_MODEL = 'DIPOLE_POISSON' is not parallel yet (its mesh is not summed "
+                                       "over the ranks): use DIPOLE_LR or run on 1 rank");
+    return nullptr;
+  }
+  tfx_particle_refresh_column(ctx, kChargeColumn);  // partners read it: the ghosts follow their owners
   auto module = std::make_unique<ElectrostaticForces>(settings);
   module->charging_ = logical_keyword(ctx, "DES_TRIBOCHARGING");
   if (!module->charging_) declare_charge_monitors(ctx);

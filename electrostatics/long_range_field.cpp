@@ -80,6 +80,21 @@ bool CellField::restore_state(std::span<const double> state) {
   return true;
 }
 
+std::vector<double> CellField::sources() const {
+  std::vector<double> out;
+  out.reserve(charge_.size() + moment_.size() + abs_charge_.size() + target_.size());
+  for (const std::vector<double>* v : {&charge_, &moment_, &abs_charge_}) out.insert(out.end(), v->begin(), v->end());
+  for (std::uint8_t t : target_) out.push_back(t ? 1.0 : 0.0);
+  return out;
+}
+
+void CellField::set_sources(std::span<const double> summed) {
+  std::size_t at = 0;
+  for (std::vector<double>* v : {&charge_, &moment_, &abs_charge_})
+    for (double& value : *v) value = summed[at++];
+  for (std::uint8_t& t : target_) t = summed[at++] > 0.0 ? 1 : 0;
+}
+
 void CellField::clear() {
   std::fill(charge_.begin(), charge_.end(), 0.0);
   std::fill(moment_.begin(), moment_.end(), 0.0);

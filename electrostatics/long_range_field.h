@@ -64,6 +64,11 @@ class CellField {
   void append_state(std::vector<double>& out) const;
   bool restore_state(std::span<const double> state);
   long sources_last() const { return sources_last_; }
+  // Several ranks: the sources added since clear() (cell charges, moments, |q|, target marks) as
+  // one array, summed over the ranks by the caller and put back before compute(), so that every
+  // rank computes the field of all particles (docs/parallel.md "Electrostatics on N ranks").
+  std::vector<double> sources() const;
+  void set_sources(std::span<const double> summed);
 
  private:
   Grid grid_;

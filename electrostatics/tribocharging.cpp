@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "electrostatics/charge_column.h"
 #include "electrostatics/effective_dipole.h"
@@ -65,12 +67,24 @@ class TriboCharging final : public usr::Module {
   void usr3_des(tfx_context* ctx) override { publish(ctx); }
 
   bool wants_contact_events() const override { return true; }
+  // The transfers of one substep are computed from the charges at its start (every pair's dq
+  // from the same charges, whatever the order of the events) and applied in usr2_des, after the
+  // substep's forces. The result does not depend on the order of the contacts, so two ranks that
+  // both hold a cross-rank pair (each sees its events in its own order) compute the same dq, and
+  // the charge the owner of i loses is exactly what the owner of j gains. Applying after the
+  // substep also means that the ghosts' charges are those of their owners whenever the force
+  // models read them (they are refreshed right after usr2_des). docs/parallel.md "Electrostatics
+  // on N ranks". Several ranks: a rank takes the wall contacts of its owned particles and the
+  // pairs with at least one owned particle (ghost-ghost pairs are its peers' business).
   void contact_events(tfx_context* ctx, const tfx_contact_event* events, std::size_t count) override {
-    double* q = tfx_particle_column(ctx, kChargeColumn);
+    const double* q = tfx_particle_column(ctx, kChargeColumn);
     const double* r = tfx_particle_column(ctx, "radius");
     const double* x[3] = {tfx_particle_column(ctx, "x"), tfx_particle_column(ctx, "y"), tfx_particle_column(ctx, "z")};
     const int64_t* phase = tfx_particle_phases(ctx);
-    if (!q || !r || !phase) return;
+    const int64_t* id = tfx_particle_ids(ctx);
+    if (!q || !r || !phase || !id) return;
+    const std::size_t owned = tfx_owned_particle_count(ctx);
+    rows_at_events_ = tfx_particle_count(ctx);
     const Settings& s = settings_;
     for (std::size_t e = 0; e < count; ++e) {
       const tfx_contact_event& ev = events[e];
@@ -84,30 +98,58 @@ class TriboCharging final : public usr::Module {
       if (!(grown > 0.0)) continue;
       const std::size_t i = ev.i;
       const double phi_i = s.work_function[static_cast<std::size_t>(std::clamp<int64_t>(phase[i], 1, kMaxPhases))];
+      Transfer t;
+      t.i = i;
+      t.i_id = id[i];
+      t.wall = ev.wall;
       if (ev.wall == 0) {
         const std::size_t j = ev.j;
+        if (i >= owned && j >= owned) continue;
         const double r_star = r[i] * r[j] / (r[i] + r[j]);
         const double phi_j = s.work_function[static_cast<std::size_t>(std::clamp<int64_t>(phase[j], 1, kMaxPhases))];
         const ChargingPair pair{s.acceleration * s.eta * vacuum_permittivity / s.z_pp,
                                 s.xi_pp * s.z_pp * coulomb_constant, phi_i - phi_j};
-        const double dq = condenser_transfer(pair, pi * r_star * grown, q[i], r[i], q[j], r[j], false);
-        q[i] -= dq;  // seed eq. 5: i gives dq to j; the pair's total is unchanged
-        q[j] += dq;
-        limit(q[i], r[i]);
-        limit(q[j], r[j]);
+        t.dq = condenser_transfer(pair, pi * r_star * grown, q[i], r[i], q[j], r[j], false);  // seed eq. 5
+        t.j = j;
+        t.j_id = id[j];
       } else {
+        if (i >= owned) continue;
         const double phi_w = ev.wall >= 1 && ev.wall <= 6 ? s.face_work_function[static_cast<std::size_t>(ev.wall)]
                                                           : s.wall_work_function;
         const ChargingPair pair{s.acceleration * s.eta * vacuum_permittivity / s.z_pw,
                                 s.xi_pw * s.z_pw * coulomb_constant, phi_i - phi_w};
-        const double dq = condenser_transfer(pair, pi * r[i] * grown, q[i], r[i], 0.0, 0.0, true);  // seed eq. 6
-        q[i] -= dq;
-        const double point[3] = {x[0][i] + r[i] * ev.normal[0], x[1][i] + r[i] * ev.normal[1],
-                                 x[2][i] + r[i] * ev.normal[2]};
-        if (tfx_wall_charge_add(ctx, ev.wall, point, dq) != TFX_OK) lost_to_unknown_walls_ += dq;
-        limit(q[i], r[i]);
+        t.dq = condenser_transfer(pair, pi * r[i] * grown, q[i], r[i], 0.0, 0.0, true);  // seed eq. 6
+        for (std::size_t a = 0; a < 3; ++a) t.point[a] = x[a][i] + r[i] * ev.normal[a];
+      }
+      pending_.push_back(t);
+    }
+  }
+
+  void usr2_des(tfx_context* ctx) override {
+    if (pending_.empty()) return;
+    double* q = tfx_particle_column(ctx, kChargeColumn);
+    const double* r = tfx_particle_column(ctx, "radius");
+    if (!q || !r) {
+      pending_.clear();
+      return;
+    }
+    // Particles removed since the events (escapes, outlets: one rank only) shift the rows: by id.
+    if (tfx_particle_count(ctx) != rows_at_events_) remap(ctx);
+    const std::size_t owned = tfx_owned_particle_count(ctx);
+    for (const Transfer& t : pending_) {
+      if (t.i != kGone) q[t.i] -= t.dq;  // seed eq. 5: i gives dq to j; the pair's total is unchanged
+      if (t.wall == 0) {
+        if (t.j != kGone) q[t.j] += t.dq;
+      } else if (t.i != kGone) {
+        if (tfx_wall_charge_add(ctx, t.wall, t.point, t.dq) != TFX_OK) lost_pending_ += t.dq;  // seed eq. 6
       }
     }
+    if (settings_.breakdown_field > 0.0)
+      for (const Transfer& t : pending_) {
+        if (t.i != kGone && t.i < owned) limit(q[t.i], r[t.i]);
+        if (t.wall == 0 && t.j != kGone && t.j < owned) limit(q[t.j], r[t.j]);
+      }
+    pending_.clear();
   }
 
   std::vector<double> checkpoint() const override { return {discharged_, lost_to_unknown_walls_}; }
@@ -129,13 +171,48 @@ class TriboCharging final : public usr::Module {
     if (settings_.breakdown_field <= 0.0) return;
     const double q_max = 4.0 * pi * vacuum_permittivity * r * r * settings_.breakdown_field;
     const double clipped = std::clamp(q, -q_max, q_max);
-    discharged_ += q - clipped;
+    discharged_pending_ += q - clipped;
     q = clipped;
   }
+  // The counters are the same on every rank after each publish (the sums of every rank's share),
+  // which is what a checkpoint (rank 0's) writes.
   void publish(tfx_context* ctx) {
+    double pending[2] = {discharged_pending_, lost_pending_};
+    tfx_allreduce_sum(ctx, pending, 2);  // COLLECTIVE; a no-op on one rank
+    discharged_ += pending[0];
+    lost_to_unknown_walls_ += pending[1];
+    discharged_pending_ = lost_pending_ = 0.0;
     publish_charge_monitors(ctx);
     tfx_monitor_set(ctx, "charge_discharged_total", discharged_);
   }
+  // The rows of the pending transfers after particles were removed: looked up by id.
+  void remap(tfx_context* ctx) {
+    const int64_t* id = tfx_particle_ids(ctx);
+    const std::size_t n = tfx_particle_count(ctx);
+    std::unordered_map<int64_t, std::size_t> row;
+    row.reserve(2 * n);
+    for (std::size_t k = 0; k < n; ++k) row.emplace(id[k], k);
+    const auto find = [&](int64_t wanted) {
+      const auto it = row.find(wanted);
+      return it == row.end() ? kGone : it->second;
+    };
+    for (Transfer& t : pending_) {
+      t.i = find(t.i_id);
+      if (t.wall == 0) t.j = find(t.j_id);
+    }
+  }
+
+  static constexpr std::size_t kGone = static_cast<std::size_t>(-1);
+  struct Transfer {
+    std::size_t i = 0, j = 0;
+    int64_t i_id = 0, j_id = 0;
+    int wall = 0;
+    double dq = 0.0;  // C, from i to j (or to the wall)
+    double point[3] = {0.0, 0.0, 0.0};
+  };
+  std::vector<Transfer> pending_;  // this substep's, applied in usr2_des
+  std::size_t rows_at_events_ = 0;
+  double discharged_pending_ = 0.0, lost_pending_ = 0.0;  // since the last publish (this rank's)
 
   Settings settings_;
   double discharged_ = 0.0;             // C, removed by the breakdown limit since the start
@@ -149,6 +226,7 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
     tfx_fail(ctx, "DES_TRIBOCHARGING needs DEM particles (SOLIDS_MODEL(1) = 'DEM')");
     return nullptr;
   }
+  tfx_particle_refresh_column(ctx, kChargeColumn);  // partners read it: the ghosts follow their owners
   declare_charge_monitors(ctx);
   tfx_monitor_add(ctx, "charge_discharged_total");
   return std::make_unique<TriboCharging>(read_settings(ctx));

@@ -198,7 +198,9 @@ int tfx_wall_info(const tfx_context* ctx, size_t index, tfx_wall* wall); /* TFX_
  * Each wall is divided into the cells of the case's grid (IMAX/JMAX/KMAX over the box; one cell
  * per face without a grid). Tribocharging deposits the charge a wall gains at the cell under the
  * contact point; field models read every cell's centre (on the wall plane) and charge. The core
- * keeps it through restarts. */
+ * keeps it through restarts. Several ranks: each rank deposits its owned particles' transfers;
+ * tfx_wall_charge_cells and tfx_wall_charge_total are then COLLECTIVE (they first add every rank's
+ * deposits since the last call into the field, which is the same on every rank). */
 int tfx_wall_charge_add(tfx_context* ctx, int wall_number, const double point[3], double charge); /* TFX_OK/UNKNOWN */
 size_t tfx_wall_charge_cells(const tfx_context* ctx, const double** centres_xyz, const double** charges);
 double tfx_wall_charge_total(const tfx_context* ctx); /* C */
@@ -209,9 +211,33 @@ double tfx_wall_charge_total(const tfx_context* ctx); /* C */
  * and >= 0 or the run has no DEM. tfx_pair_list_get gives the current list as a half list in
  * CSR form: the partners of particle i are partners[offsets[i] .. offsets[i+1]) (each pair once,
  * indices into the particle columns). It may hold more pairs than asked (a rebuild margin):
- * test the distance. Valid until the next substep. Returns the pair count, or 0 on a bad handle. */
+ * test the distance. Valid until the next substep. Returns the pair count, or 0 on a bad handle.
+ * Several ranks: the list holds owned and ghost rows, and the ghosts cover range (the ghost
+ * distance becomes at least 2 r_max + range + skin); opened in usr0 it is COLLECTIVE (the ghosts
+ * are rebuilt, which re-orders the rows: fetch the columns again). */
 int tfx_pair_list_open(tfx_context* ctx, double range);
 size_t tfx_pair_list_get(tfx_context* ctx, int handle, const uint32_t** offsets, const uint32_t** partners);
+
+/* ---- several MPI ranks (mpirun -np N tribofix; docs/parallel.md "Electrostatics on N ranks") ----
+ * On N ranks each rank's particle columns hold its OWNED particles, rows [0, owned), followed by
+ * ghost copies of foreign particles near its part of the domain. A module computes pair forces
+ * over pairs with an owned particle (ghost-ghost pairs can be skipped) and per-particle sums over
+ * owned rows only; what it writes to ghost rows is thrown away (their x, v, omega and the columns
+ * asked for with tfx_particle_refresh_column are overwritten from their owners after every
+ * substep). On one rank: owned = all, the reductions are no-ops, nothing else changes.
+ * Functions marked COLLECTIVE must be called on every rank at the same point (same hook, same
+ * decision), else the run hangs. */
+int tfx_rank(const tfx_context* ctx);        /* this rank, 0-based (0 on one rank) */
+int tfx_rank_count(const tfx_context* ctx);  /* number of ranks (1 without mpirun) */
+size_t tfx_owned_particle_count(const tfx_context* ctx); /* rows [0, owned) are this rank's own */
+/* COLLECTIVE: values[0..n) replaced by their sum / maximum over the ranks, the same bits on every
+ * rank (reduced on rank 0, then broadcast). TFX_OK; a no-op on one rank. */
+int tfx_allreduce_sum(tfx_context* ctx, double* values, size_t n);
+int tfx_allreduce_max(tfx_context* ctx, double* values, size_t n);
+/* The column's ghost copies are refreshed from their owners after every substep (partners read
+ * it: "charge"). Call when the module is created or in usr0 (before the first substep); TFX_OK,
+ * TFX_UNKNOWN for no such column. A no-op on one rank. */
+int tfx_particle_refresh_column(tfx_context* ctx, const char* name);
 
 /* ---- monitor columns ----
  * A module adds its own columns to RUN_NAME_monitor.csv: declare them before the run starts

@@ -300,12 +300,29 @@ void DemParallel::rebuild(des::DemSolver& solver) {
 
 namespace {
 constexpr int kMismatch = 1, kDisplaced = 2, kFailed = 4;  // exchange() flag bits
-constexpr std::size_t kRefreshWidth = 9;                   // x, v, omega
 }  // namespace
+
+void DemParallel::add_refresh_column(std::size_t column) {
+  if (std::find(refresh_columns_.reals.begin(), refresh_columns_.reals.end(), column) != refresh_columns_.reals.end())
+    return;
+  refresh_columns_.reals.push_back(column);
+  if (ghosts_) setup_exchange();  // collective: the message sizes change
+}
+
+void DemParallel::cover_range(des::DemSolver& solver, double gap) {
+  // A pair within r_i + r_j + gap before the next global rebuild was within r_i + r_j + gap + skin
+  // at it (every particle moves less than skin/2 in between), so its partner is within
+  // 2 r_max + gap + skin of the owned particle's cell: a ghost here.
+  const double wanted = (cutoff_ - skin_) + gap + skin_;
+  if (!(wanted > distance_)) return;
+  distance_ = wanted;
+  if (ghosts_) rebuild(solver);  // collective
+}
 
 void DemParallel::setup_exchange() {
   const auto ranks = static_cast<std::size_t>(size_);
   const std::vector<std::vector<std::size_t>>& rows = ghosts_->sent_rows();
+  const std::size_t width = refresh_columns_.reals.size();
   std::vector<int> sent(ranks), held(ranks);
   for (std::size_t r = 0; r < ranks; ++r) sent[r] = static_cast<int>(rows[r].size());
   mpi_check(MPI_Alltoall(sent.data(), 1, MPI_INT, held.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
@@ -316,8 +333,8 @@ void DemParallel::setup_exchange() {
   int send_total = 0, recv_total = 0;
   std::size_t ghosts = 0;
   for (std::size_t r = 0; r < ranks; ++r) {
-    send_counts_[r] = 1 + static_cast<int>(kRefreshWidth) * sent[r];
-    recv_counts_[r] = 1 + static_cast<int>(kRefreshWidth) * held[r];
+    send_counts_[r] = 1 + static_cast<int>(width) * sent[r];
+    recv_counts_[r] = 1 + static_cast<int>(width) * held[r];
     send_offsets_[r] = send_total;
     recv_offsets_[r] = recv_total;
     send_total += send_counts_[r];
@@ -333,15 +350,16 @@ void DemParallel::setup_exchange() {
 int DemParallel::exchange(const des::ParticleStore* store, int flags) {
   const auto ranks = static_cast<std::size_t>(size_);
   const std::vector<std::vector<std::size_t>>& rows = ghosts_->sent_rows();
-  const double* column[kRefreshWidth] = {};
+  const std::size_t width = refresh_columns_.reals.size();
+  std::vector<const double*> column(width, nullptr);
   if (store)
-    for (std::size_t c = 0; c < kRefreshWidth; ++c) column[c] = store->column(refresh_columns_.reals[c]);
+    for (std::size_t c = 0; c < width; ++c) column[c] = store->column(refresh_columns_.reals[c]);
   for (std::size_t r = 0; r < ranks; ++r) {
     double* out = send_buffer_.data() + send_offsets_[r];
     *out++ = static_cast<double>(flags);
     if (!store) continue;  // the peers get stale values they will not use (they stop)
     for (std::size_t row : rows[r])
-      for (std::size_t c = 0; c < kRefreshWidth; ++c) *out++ = column[c][row];
+      for (std::size_t c = 0; c < width; ++c) *out++ = column[c][row];
   }
   mpi_check(MPI_Alltoallv(send_buffer_.data(), send_counts_.data(), send_offsets_.data(), MPI_DOUBLE,
                           recv_buffer_.data(), recv_counts_.data(), recv_offsets_.data(), MPI_DOUBLE, comm_),
@@ -381,14 +399,15 @@ bool DemParallel::after_substep(des::DemSolver& solver) {
     return true;
   }
   // The ghost rows follow the owned ones, grouped by source rank in rank order (GhostParticles).
-  double* column[kRefreshWidth];
-  for (std::size_t c = 0; c < kRefreshWidth; ++c) column[c] = store.column(refresh_columns_.reals[c]);
+  const std::size_t width = refresh_columns_.reals.size();
+  std::vector<double*> column(width);
+  for (std::size_t c = 0; c < width; ++c) column[c] = store.column(refresh_columns_.reals[c]);
   std::size_t row = owned;
   for (std::size_t r = 0; r < static_cast<std::size_t>(size_); ++r) {
     const double* in = recv_buffer_.data() + recv_offsets_[r] + 1;
-    const std::size_t count = static_cast<std::size_t>(recv_counts_[r] - 1) / kRefreshWidth;
+    const std::size_t count = static_cast<std::size_t>(recv_counts_[r] - 1) / width;
     for (std::size_t k = 0; k < count; ++k, ++row)
-      for (std::size_t c = 0; c < kRefreshWidth; ++c) column[c][row] = *in++;
+      for (std::size_t c = 0; c < width; ++c) column[c][row] = *in++;
   }
   return true;
 }

@@ -105,6 +105,14 @@ class DemParallel {
   static void apply_history(des::NeighborList& list, const des::ParticleStore& store, std::size_t spring,
                             std::size_t state, const std::vector<PairHistory>& entries, std::size_t owned);
 
+  // Modules (docs/parallel.md "Electrostatics on N ranks"). Collective when called after start():
+  // a real column refreshed into the ghosts after every substep (with x, v, omega: "charge"),
+  // and a pair range (a module's pair list: pairs within r_i + r_j + gap) the ghosts must cover:
+  // the ghost distance becomes at least 2 r_max + gap + skin (a global rebuild when it grows).
+  void add_refresh_column(std::size_t column);
+  void cover_range(des::DemSolver& solver, double gap);
+  double ghost_distance() const { return distance_; }
+
   long rebuilds() const { return rebuilds_; }
   long migrated() const { return migrated_; }  // particles this rank sent away
   std::size_t owned() const { return ghosts_ ? ghosts_->owned() : 0; }

@@ -14,6 +14,7 @@
 #include "des/particle_source.h"
 #include "des/wall_charge.h"
 #include "model/parallel/dem_parallel.h"
+#include "model/run/parallel_support.h"
 #include "model/run/usr_context.h"
 
 namespace tribofix::run {
@@ -102,6 +103,8 @@ class DemStep final : public StepStage {
       solver_->rebuild_neighbors();
       return;
     }
+    // Every rank's wall deposits into the field rank 0 writes (collective).
+    wall_charges_.merge([](std::span<double> values) { sum_over_world(values); });
     // Collective: rank 0 gathers the particles and the contact history and builds the list a
     // restored serial run builds from them (sorted first build), so the file is a serial restart
     // that any rank count reads (N -> M; docs/parallel.md).
@@ -166,6 +169,7 @@ class DemStep final : public StepStage {
       return;
     }
     ctx->wall_charges = &wall_charges_;
+    if (parallel_) wall_charges_.set_deferred(true);  // each rank's deposits, merged where read
 
     const des::DemSettings& settings = solver_->settings();
     ctx->particles = &solver_->particles();
@@ -173,8 +177,18 @@ class DemStep final : public StepStage {
     ctx->domain = &solver_->domain();
     pair_lists_ = std::make_unique<des::PairLists>(settings.skin);
     for (double range : ctx->pending_pair_ranges) pair_lists_->open(range);
-    ctx->pending_pair_ranges.clear();
     ctx->pair_lists = pair_lists_.get();
+    if (parallel_) {
+      // The modules' pair lists over owned + ghost rows: the ghosts cover their ranges (collective).
+      for (double range : ctx->pending_pair_ranges) parallel_->cover_range(*solver_, range);
+      ctx->cover_pair_range = [this, ctx](double gap) {
+        parallel_->cover_range(*solver_, gap);
+        ctx->particles = &solver_->particles();
+      };
+      ctx->owned_particles = [this] { return parallel_->owned(); };
+      ctx->refresh_column = [this](std::size_t column) { parallel_->add_refresh_column(column); };
+    }
+    ctx->pending_pair_ranges.clear();
     ctx_ = ctx;
     ctx->dtsolid = settings.dtsolid;
     ctx->des_time = ctx->time;
@@ -258,6 +272,11 @@ class DemStep final : public StepStage {
     }
     try {
       parallel_ = std::make_unique<parallel::DemParallel>(MPI_COMM_WORLD, deck_, input_file_.string(), *solver_);
+      // Module columns that partners read (e.g. "charge") travel with every ghost refresh.
+      for (const std::string& name : ctx->pending_refresh_columns)
+        if (const std::optional<std::size_t> column = solver_->particles().find_column(name))
+          parallel_->add_refresh_column(*column);
+      ctx->pending_refresh_columns.clear();
       parallel_->start(*solver_);
     } catch (const std::exception& e) {
       tfx_fail(ctx, e.what());
@@ -418,6 +437,9 @@ class DemStep final : public StepStage {
     monitor_->set("contacts", totals.contacts);
     monitor_->set("escapes", 0.0);
     monitor_->set("outflows", 0.0);
+    // The modules publish global sums and maxima (tfx_allreduce_*): rank 0's values.
+    if (ctx_)
+      for (const auto& [column, value] : ctx_->monitor_values) monitor_->set(column, value);
     monitor_->write_row(time);
   }
 

@@ -2,6 +2,8 @@
 
 #include <mpi.h>
 
+#include <algorithm>
+
 #include "des/dem_setup.h"
 #include "model/fluid/gas_settings.h"
 
@@ -31,5 +33,21 @@ int value_of_rank0(int value) {
   MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
   return value;
 }
+
+namespace {
+bool reduce_over_world(std::span<double> values, MPI_Op op) {
+  if (world_ranks().size <= 1 || values.empty()) return true;
+  std::vector<double> result(values.size());
+  const int n = static_cast<int>(values.size());
+  if (MPI_Reduce(values.data(), result.data(), n, MPI_DOUBLE, op, 0, MPI_COMM_WORLD) != MPI_SUCCESS) return false;
+  if (world_ranks().rank == 0) std::copy(result.begin(), result.end(), values.begin());
+  return MPI_Bcast(values.data(), n, MPI_DOUBLE, 0, MPI_COMM_WORLD) == MPI_SUCCESS;
+}
+}  // namespace
+
+bool parallel_module(std::string_view name) { return name == "TRIBOCHARGING" || name == "ES_FORCES"; }
+
+bool sum_over_world(std::span<double> values) { return reduce_over_world(values, MPI_SUM); }
+bool max_over_world(std::span<double> values) { return reduce_over_world(values, MPI_MAX); }
 
 }  // namespace tribofix::run

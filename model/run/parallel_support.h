@@ -3,7 +3,9 @@
 // process without MPI_Init) is one rank.
 #pragma once
 
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "model/input/deck.h"
@@ -17,11 +19,21 @@ struct WorldRanks {
 WorldRanks world_ranks();
 
 // Why this deck cannot run on several ranks yet (empty: it can): the parallel path is the pure
-// granular DEM (SOLIDS_MODEL(1) = 'DEM', RO_G0 = 0). The modules that act on particles (the
-// electrostatics, tribocharging, case plugins) are refused by the run loop by name.
+// granular DEM (SOLIDS_MODEL(1) = 'DEM', RO_G0 = 0), with or without the electrostatics modules;
+// case plugins are refused by the run loop by name (parallel_module).
 std::vector<std::string> parallel_blockers(const input::Deck& deck);
+
+// The built-in modules that run on several ranks (the electrostatics: TRIBOCHARGING, ES_FORCES,
+// written against owned + ghost rows); every other module (case plugins) is refused there.
+bool parallel_module(std::string_view name);
 
 // Collective over MPI_COMM_WORLD when there are several ranks: rank 0's value on every rank.
 int value_of_rank0(int value);
+
+// Collective over MPI_COMM_WORLD when there are several ranks (a no-op on one): each value
+// replaced by its sum / maximum over the ranks, reduced on rank 0 and broadcast so that every
+// rank holds the same bits (the modules' reductions, tfx_allreduce_sum / _max). False on an MPI error.
+bool sum_over_world(std::span<double> values);
+bool max_over_world(std::span<double> values);
 
 }  // namespace tribofix::run

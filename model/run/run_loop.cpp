@@ -202,15 +202,17 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
   };
 
   if (world.size > 1) {
-    // The modules act on particles (forces, charges, pair lists) of one rank's whole store.
+    // The electrostatics modules work on owned + ghost rows (docs/parallel.md "Electrostatics on
+    // N ranks"); case plugins still see one rank's store as if it were the whole run.
     std::string selected;
     for (const usr::ModuleEntry& entry : builtin_modules())
-      if (entry.selected(&ctx)) selected += std::string(selected.empty() ? "" : ", ") + entry.name;
+      if (entry.selected(&ctx) && !parallel_module(entry.name))
+        selected += std::string(selected.empty() ? "" : ", ") + entry.name;
     if (!selected.empty() || !extra_modules.empty()) {
       log.write(LogLevel::Error, "this case cannot run on " + std::to_string(world.size) + " MPI ranks: the module(s) " +
                                      (selected.empty() ? std::string("given by the caller") : selected) +
-                                     " (electrostatics, tribocharging, case plugins) are not parallel yet; run it on 1 "
-                                     "rank (docs/parallel.md lists what is parallel)");
+                                     " (case plugins) are not parallel yet; run it on 1 rank (docs/parallel.md lists "
+                                     "what is parallel)");
       return 1;
     }
   }

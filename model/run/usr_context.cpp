@@ -2,10 +2,14 @@
 // catches and turns problems into status codes.
 #include "model/run/usr_context.h"
 
+#include <mpi.h>
+
 #include <cstring>
+#include <span>
 
 #include "electrostatics/exact/two_sphere.h"
 #include "model/input/validation.h"
+#include "model/run/parallel_support.h"
 
 namespace {
 
@@ -193,7 +197,11 @@ int tfx_wall_info(const tfx_context* ctx, size_t index, tfx_wall* wall) {
 int tfx_pair_list_open(tfx_context* ctx, double range) {
   if (!ctx || !(range >= 0.0) || !(range < 1e300)) return -1;
   try {
-    if (ctx->pair_lists) return ctx->pair_lists->open(range);
+    if (ctx->pair_lists) {
+      // Several ranks: the ghosts must hold every partner of an owned particle within range.
+      if (ctx->cover_pair_range) ctx->cover_pair_range(range);
+      return ctx->pair_lists->open(range);
+    }
     if (!ctx->dem_enabled) return -1;
     // Before the DEM exists: the handle is the position among the ranges asked for so far
     // (PairLists::open merges equal ranges the same way).
@@ -223,15 +231,61 @@ int tfx_wall_charge_add(tfx_context* ctx, int wall_number, const double point[3]
   return ctx->wall_charges->deposit(wall_number, point, charge) ? TFX_OK : TFX_UNKNOWN;
 }
 
+namespace {
+// Several ranks: every rank's deposits since the last call added into the field (collective).
+void merge_wall_charges(const tfx_context* ctx) {
+  if (tribofix::run::world_ranks().size <= 1 || !ctx->wall_charges) return;
+  ctx->wall_charges->merge([](std::span<double> values) { tribofix::run::sum_over_world(values); });
+}
+}  // namespace
+
 size_t tfx_wall_charge_cells(const tfx_context* ctx, const double** centres_xyz, const double** charges) {
   if (!ctx || !ctx->wall_charges) return 0;
+  merge_wall_charges(ctx);
   if (centres_xyz) *centres_xyz = ctx->wall_charges->centres().data();
   if (charges) *charges = ctx->wall_charges->charges().data();
   return ctx->wall_charges->cell_count();
 }
 
 double tfx_wall_charge_total(const tfx_context* ctx) {
-  return ctx && ctx->wall_charges ? ctx->wall_charges->total() : 0.0;
+  if (!ctx || !ctx->wall_charges) return 0.0;
+  merge_wall_charges(ctx);
+  return ctx->wall_charges->total();
+}
+
+int tfx_rank(const tfx_context*) { return tribofix::run::world_ranks().rank; }
+int tfx_rank_count(const tfx_context*) { return tribofix::run::world_ranks().size; }
+
+size_t tfx_owned_particle_count(const tfx_context* ctx) {
+  if (!ctx || !ctx->particles) return 0;
+  return ctx->owned_particles ? ctx->owned_particles() : ctx->particles->size();
+}
+
+int tfx_allreduce_sum(tfx_context* ctx, double* values, size_t n) {
+  if (!ctx || (!values && n > 0)) return TFX_UNKNOWN;
+  return tribofix::run::sum_over_world(std::span<double>(values, n)) ? TFX_OK : TFX_UNKNOWN;
+}
+
+int tfx_allreduce_max(tfx_context* ctx, double* values, size_t n) {
+  if (!ctx || (!values && n > 0)) return TFX_UNKNOWN;
+  return tribofix::run::max_over_world(std::span<double>(values, n)) ? TFX_OK : TFX_UNKNOWN;
+}
+
+int tfx_particle_refresh_column(tfx_context* ctx, const char* name) {
+  if (!ctx || !name || !*name) return TFX_UNKNOWN;
+  try {
+    if (!ctx->particles) {
+      if (!ctx->dem_enabled) return TFX_UNKNOWN;
+      ctx->pending_refresh_columns.emplace_back(name);
+      return TFX_OK;
+    }
+    const std::optional<std::size_t> column = ctx->particles->find_column(name);
+    if (!column) return TFX_UNKNOWN;
+    if (ctx->refresh_column) ctx->refresh_column(*column);
+    return TFX_OK;
+  } catch (...) {
+    return TFX_UNKNOWN;
+  }
 }
 
 int tfx_exact_two_sphere_force(double a1, double a2, double q1, double q2, double k1, double k2, double h,

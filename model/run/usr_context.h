@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -52,6 +53,16 @@ struct tfx_context {
   std::vector<std::string> monitor_columns;           // declared, in order
   std::map<std::string, double, std::less<>> monitor_values;  // last value set
   bool monitor_started = false;
+
+  // Several MPI ranks (docs/parallel.md "Electrostatics on N ranks"), set by the DEM stage when
+  // its parallel layer starts; empty on one rank. owned_particles: rows [0, owned) are this
+  // rank's; cover_pair_range: the ghosts must cover a pair list of that gap (collective);
+  // refresh_column: a column refreshed into the ghosts after every substep (collective after
+  // the start). Columns asked for before (modules being created) wait in pending_refresh_columns.
+  std::function<std::size_t()> owned_particles;
+  std::function<void(double)> cover_pair_range;
+  std::function<void(std::size_t)> refresh_column;
+  std::vector<std::string> pending_refresh_columns;
 
   // The case plugin's tfx_usr_drag (DRAG_TYPE = 'USER_DRAG'), set when the plugin is loaded;
   // the CFD-DEM link takes it at the gas stage's start.

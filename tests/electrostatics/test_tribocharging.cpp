@@ -36,10 +36,12 @@ void impact(Harness& h, double delta_max, int steps) {
     const double overlap = delta_max * k / steps;
     const tfx_contact_event e = wall_event(k == 1 ? TFX_CONTACT_BEGIN : TFX_CONTACT_ONGOING, overlap, overlap, previous);
     h.module->contact_events(&h.ctx, &e, 1);
+    h.module->usr2_des(&h.ctx);  // the substep's transfers are applied after its forces
     previous = overlap;
   }
   const tfx_contact_event end = wall_event(TFX_CONTACT_END, 0.0, delta_max, delta_max);
   h.module->contact_events(&h.ctx, &end, 1);
+  h.module->usr2_des(&h.ctx);
 }
 
 Harness one_particle(const std::string& extra, double wall_work_function = 4.0) {
@@ -112,6 +114,7 @@ TEST(Tribocharging, ParticlePairsConserveChargeAndRelaxToTheContactPotential) {
     e.previous_max_overlap = 0.0;
     e.max_overlap = e.overlap = 1e-6;  // each event a fresh area increase
     h.module->contact_events(&h.ctx, &e, 1);
+    h.module->usr2_des(&h.ctx);  // the substep's transfers are applied after its forces
     ASSERT_NEAR(q[0] + q[1], total, 1e-28) << "event " << n;
   }
   // Equilibrium of seed eq. 5 (xi = 1, z = 400 nm): q_i - q_j = -4 pi eps0 r^2 (Phi_i - Phi_j)/(e xi z).
@@ -144,6 +147,7 @@ TEST(Tribocharging, ManyRandomContactsKeepParticlePlusWallChargeToRoundOff) {
       e.j = (e.i + 1 + pick(rng) % (n - 1)) % n;
     }
     h.module->contact_events(&h.ctx, &e, 1);
+    h.module->usr2_des(&h.ctx);  // the substep's transfers are applied after its forces
   }
   const double particles = std::accumulate(q, q + n, 0.0);
   double scale = 0.0;

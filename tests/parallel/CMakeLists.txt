@@ -61,3 +61,23 @@ foreach(group Pour Monitor Restart Unsupported)
   set_tests_properties(parallel.dem_mpi.${group} PROPERTIES
     LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
 endforeach()
+
+# The charged DEM (electrostatics + tribocharging) through the real executable
+# (tests/parallel/cases/charged_bed): serial against mpirun -np 1, 2, 4 (slabs, blocks, METIS)
+# for COULOMB, DIPOLE and DIPOLE_LR; a 2 -> 1 rank restart; neutral particles stay neutral.
+add_executable(test_es_mpi test_es_mpi.cpp)
+target_link_libraries(test_es_mpi PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
+target_compile_definitions(test_es_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                               TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(test_es_mpi tribofix)
+foreach(group Models Restart Neutral)
+  if(group STREQUAL "Models")
+    set(_filter "Models/EsMpi.*")
+  else()
+    set(_filter "EsMpi${group}.*")
+  endif()
+  add_test(NAME parallel.es_mpi.${group} COMMAND test_es_mpi --gtest_filter=${_filter})
+  set_tests_properties(parallel.es_mpi.${group} PROPERTIES
+    LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
+endforeach()

@@ -1,0 +1,307 @@
+// The charged DEM on N ranks through the real executable (docs/parallel.md "Electrostatics on N
+// ranks"): tests/parallel/cases/charged_bed (two materials charging at every contact, with
+// initial charges of both signs) run serially and under `mpirun -np N tribofix` for each force
+// model (COULOMB, DIPOLE, DIPOLE_LR) and on several decompositions must give the same particles:
+// count, ids and total mass exactly; the total charge of particles + walls equal to the serial
+// run's and to the initial charge to round-off; positions, velocities and charges within stated
+// tolerances. A restart written at 2 ranks continues on 1 rank to the uninterrupted 2-rank end
+// state, and neutral particles of one material stay exactly neutral at 2 ranks.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kCase = fs::path(TRIBOFIX_SOURCE_DIR) / "tests/parallel/cases/charged_bed/mfix.dat";
+// Largest differences accepted against the serial run: positions (m), velocities (m/s), charges
+// and the wall charge (relative to the largest |q| and to the serial wall charge). The parallel
+// run sums each particle's forces and charge transfers, and the far field's cell charges, in
+// another order, so the results differ at round-off, which the bed then amplifies. COULOMB and
+// DIPOLE (short range) end within 3e-14 m, 2e-11 m/s, 3e-11 relative (np2/np4/METIS); the
+// DIPOLE_LR far field couples every particle to all others and amplifies faster: a 1-ulp change
+// of Z_MAX in the serial run moves its end state by 3e-12 m, 5e-9 m/s, 1.2e-8 relative charge,
+// and the parallel runs end within 4e-10 m, 7e-7 m/s, 1.6e-6 relative (METIS; slabs 7e-12 m).
+// The tolerances are 20x above what was seen and far below any physical difference (a missing
+// charge refresh gives 1e-6 m and more).
+struct Tolerance {
+  double position, velocity, charge;
+};
+constexpr Tolerance kShortRange{1e-9, 1e-6, 1e-9};
+constexpr Tolerance kFarField{1e-8, 1e-5, 3e-5};
+// Total charge (particles + walls) against the serial run's and the initial charge, relative
+// to sum |q|: conservation to round-off (each transfer is subtracted and added exactly once).
+constexpr double kTotalChargeTolerance = 1e-12;
+// DES_CHARGE_INIT(1), DES_CHARGE_INIT(2) of the case file, C.
+constexpr std::array<double, 2> kChargeInit{3.0e-11, -3.0e-11};
+
+std::string quote(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;
+};
+
+// ranks = 0: the plain executable; else mpirun -np ranks. A 240 s timeout turns a hang into 124.
+RunResult run_case(const fs::path& dir, int ranks, const std::vector<std::string>& args) {
+  std::string command = "cd " + quote(dir.string()) + " && timeout 240 ";
+  if (ranks > 0)
+    command += quote(TRIBOFIX_MPIEXEC) + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
+  command += quote(TRIBOFIX_EXE) + " -f mfix.dat";
+  for (const std::string& a : args) command += " " + quote(a);
+  command += " > run_output.txt 2>&1 < /dev/null";
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = slurp(dir / "run_output.txt");
+  return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("tribofix_es_mpi_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kCase, dir / "mfix.dat");
+  return dir;
+}
+
+template <class T>
+std::vector<T> read_dataset(hid_t file, const char* name, hid_t type) {
+  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+  if (set < 0) return {};
+  const hid_t space = H5Dget_space(set);
+  const auto count = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  std::vector<T> values(count);
+  H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  H5Sclose(space);
+  H5Dclose(set);
+  return values;
+}
+
+// The particles of the final snapshot (sorted by id) and the last monitor row's charges.
+struct State {
+  std::vector<long long> id;
+  std::vector<double> position, velocity, mass, charge;
+  double particle_charge = 0.0, wall_charge = 0.0;  // monitor: charge_particles_total, charge_wall_total
+  double initial_charge = 0.0;                      // sum of DES_CHARGE_INIT over the particles
+  double time = 0.0;
+};
+
+// The first (t = 0) or the last data row of the monitor, by column name.
+std::map<std::string, double> monitor_row(const fs::path& csv, bool first) {
+  std::istringstream in(slurp(csv));
+  std::string line, header, last;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line[0] == '#') continue;
+    if (header.empty()) header = line;
+    else if (!first || last.empty()) last = line;
+  }
+  std::map<std::string, double> row;
+  std::istringstream h(header), v(last);
+  std::string name, value;
+  while (std::getline(h, name, ',') && std::getline(v, value, ','))
+    row[name] = value.empty() ? std::nan("") : std::stod(value);
+  return row;
+}
+
+State read_state(const fs::path& dir, std::array<double, 2> initial_charge = kChargeInit) {
+  State p;
+  const fs::path file = dir / "BED_particles_000002.h5";  // t = 0.02 s
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (h5 < 0) return p;
+  const auto id = read_dataset<long long>(h5, "id", H5T_NATIVE_LLONG);
+  const auto x = read_dataset<double>(h5, "position", H5T_NATIVE_DOUBLE);
+  const auto v = read_dataset<double>(h5, "velocity", H5T_NATIVE_DOUBLE);
+  const auto m = read_dataset<double>(h5, "mass", H5T_NATIVE_DOUBLE);
+  const auto q = read_dataset<double>(h5, "charge", H5T_NATIVE_DOUBLE);
+  const auto phase = read_dataset<long long>(h5, "phase", H5T_NATIVE_LLONG);
+  const hid_t attr = H5Aopen(h5, "time", H5P_DEFAULT);
+  if (attr >= 0) {
+    H5Aread(attr, H5T_NATIVE_DOUBLE, &p.time);
+    H5Aclose(attr);
+  }
+  H5Fclose(h5);
+  if (q.size() != id.size() || phase.size() != id.size()) return p;
+  std::vector<std::size_t> order(id.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  for (std::size_t k : order) {
+    p.id.push_back(id[k]);
+    for (int c = 0; c < 3; ++c) {
+      p.position.push_back(x[3 * k + c]);
+      p.velocity.push_back(v[3 * k + c]);
+    }
+    p.mass.push_back(m[k]);
+    p.charge.push_back(q[k]);
+  }
+  const std::map<std::string, double> row = monitor_row(dir / "BED_monitor.csv", false);
+  p.particle_charge = row.count("charge_particles_total") ? row.at("charge_particles_total") : std::nan("");
+  p.wall_charge = row.count("charge_wall_total") ? row.at("charge_wall_total") : std::nan("");
+  // The initial charge from DES_CHARGE_INIT(phase) of the case file, summed in id order.
+  for (std::size_t k : order) p.initial_charge += phase[k] == 1 ? initial_charge[0] : initial_charge[1];
+  return p;
+}
+
+double sum_abs(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += std::abs(x);
+  return s;
+}
+
+void expect_same(const State& a, const State& b, const std::string& what, const Tolerance& tolerance) {
+  ASSERT_FALSE(a.id.empty()) << what;
+  ASSERT_EQ(a.id.size(), b.id.size()) << what << ": particle count";
+  EXPECT_EQ(a.id, b.id) << what << ": ids";
+  EXPECT_DOUBLE_EQ(a.time, b.time) << what;
+  double mass_a = 0.0, mass_b = 0.0;
+  for (std::size_t i = 0; i < a.mass.size(); ++i) {
+    mass_a += a.mass[i];
+    mass_b += b.mass[i];
+  }
+  EXPECT_EQ(mass_a, mass_b) << what << ": total mass (summed in id order)";
+  double dx = 0.0, dv = 0.0, dq = 0.0, q_max = 0.0;
+  for (std::size_t i = 0; i < a.position.size(); ++i) {
+    dx = std::max(dx, std::abs(a.position[i] - b.position[i]));
+    dv = std::max(dv, std::abs(a.velocity[i] - b.velocity[i]));
+  }
+  for (std::size_t i = 0; i < a.charge.size(); ++i) {
+    dq = std::max(dq, std::abs(a.charge[i] - b.charge[i]));
+    q_max = std::max(q_max, std::abs(a.charge[i]));
+  }
+  const double scale = sum_abs(a.charge) + std::abs(a.wall_charge);
+  const double total_a = a.particle_charge + a.wall_charge, total_b = b.particle_charge + b.wall_charge;
+  std::cout << "[ compare  ] " << what << ": " << a.id.size() << " particles, max |dx| = " << dx
+            << " m, max |dv| = " << dv << " m/s, max |dq| = " << dq << " C (max |q| " << q_max
+            << " C), total charge " << total_a << " vs " << total_b << " C (walls " << a.wall_charge << " vs "
+            << b.wall_charge << ")"
+            << (a.position == b.position && a.velocity == b.velocity && a.charge == b.charge ? " (bit-identical)" : "")
+            << "\n";
+  EXPECT_LE(dx, tolerance.position) << what;
+  EXPECT_LE(dv, tolerance.velocity) << what;
+  EXPECT_LE(dq, tolerance.charge * q_max) << what;
+  EXPECT_GT(std::abs(a.wall_charge), 0.0) << what << ": the walls took charge";
+  EXPECT_LE(std::abs(total_a - total_b), kTotalChargeTolerance * scale) << what << ": total charge";
+  EXPECT_LE(std::abs(a.wall_charge - b.wall_charge), tolerance.charge * std::abs(a.wall_charge)) << what << ": wall charge";
+  // Conservation: particles + walls at the end = the particles' initial charge (of both runs).
+  EXPECT_LE(std::abs(total_b - b.initial_charge), kTotalChargeTolerance * scale) << what << ": conservation";
+  EXPECT_EQ(a.initial_charge, b.initial_charge) << what;
+}
+
+struct Case {
+  const char* name;
+  const char* model;
+  int ranks;  // 0: the plain executable
+  std::vector<std::string> overrides;
+};
+
+std::vector<std::string> with_model(const char* model, std::vector<std::string> overrides) {
+  overrides.push_back(std::string("DES_ES_MODEL=") + model);
+  return overrides;
+}
+
+// The serial reference of each model, once per process.
+const State& serial_reference(const std::string& model) {
+  static std::map<std::string, State> cache;
+  const auto found = cache.find(model);
+  if (found != cache.end()) return found->second;
+  const fs::path dir = fresh_dir("serial_" + model);
+  const RunResult r = run_case(dir, 0, with_model(model.c_str(), {}));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  State s = read_state(dir);
+  fs::remove_all(dir);
+  return cache.emplace(model, std::move(s)).first->second;
+}
+
+class EsMpi : public ::testing::TestWithParam<Case> {};
+
+TEST_P(EsMpi, SameChargedParticlesAsTheSerialRun) {
+  const Case& c = GetParam();
+  const State& reference = serial_reference(c.model);
+  const fs::path dir = fresh_dir(c.name);
+  const RunResult r = run_case(dir, c.ranks, with_model(c.model, c.overrides));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  if (c.ranks > 1) {
+    EXPECT_NE(r.output.find("parallel DEM: " + std::to_string(c.ranks) + " ranks"), std::string::npos) << r.output;
+  }
+  expect_same(reference, read_state(dir), c.name,
+              std::string(c.model) == "DIPOLE_LR" ? kFarField : kShortRange);
+  fs::remove_all(dir);
+}
+
+// np2_slabs: NODESJ = 2 on JMAX = 8 puts the rank boundary at y = 8 mm, inside the falling bed
+// (the grid is the physics' too: wall-charge cells and the DIPOLE_LR cells, so it stays JMAX = 8).
+INSTANTIATE_TEST_SUITE_P(
+    Models, EsMpi,
+    ::testing::Values(Case{"coulomb_np1", "COULOMB", 1, {}}, Case{"coulomb_np2_slabs", "COULOMB", 2, {}},
+                      Case{"coulomb_np4_blocks", "COULOMB", 4, {"NODESI=2", "NODESJ=2"}},
+                      Case{"coulomb_np2_metis", "COULOMB", 2, {"DOMAIN_DECOMPOSITION=METIS"}},
+                      Case{"dipole_np2_slabs", "DIPOLE", 2, {}},
+                      Case{"dipole_np4_blocks", "DIPOLE", 4, {"NODESI=2", "NODESJ=2"}},
+                      Case{"dipole_np2_metis", "DIPOLE", 2, {"DOMAIN_DECOMPOSITION=METIS"}},
+                      Case{"dipole_lr_np1", "DIPOLE_LR", 1, {}}, Case{"dipole_lr_np2_slabs", "DIPOLE_LR", 2, {}},
+                      Case{"dipole_lr_np4_blocks", "DIPOLE_LR", 4, {"NODESI=2", "NODESJ=2"}},
+                      Case{"dipole_lr_np2_metis", "DIPOLE_LR", 2, {"DOMAIN_DECOMPOSITION=METIS"}}),
+    [](const ::testing::TestParamInfo<Case>& param) { return std::string(param.param.name); });
+
+// A restart written by 2 ranks (particles, contact history, wall charge, the modules' state: the
+// DIPOLE_LR cell field and refresh clocks), continued on 1 rank, ends where the uninterrupted
+// 2-rank run ends.
+TEST(EsMpiRestart, TwoRanksContinueOnOne) {
+  const fs::path whole = fresh_dir("restart_whole");
+  const fs::path split = fresh_dir("restart_split");
+  const RunResult a = run_case(whole, 2, with_model("DIPOLE_LR", {}));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const RunResult first = run_case(split, 2, with_model("DIPOLE_LR", {"TSTOP=0.01"}));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_TRUE(fs::exists(split / "BED_RES.h5"));
+  const RunResult second = run_case(split, 0, with_model("DIPOLE_LR", {"RUN_TYPE=RESTART_1"}));
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  expect_same(read_state(whole), read_state(split), "restart 2 -> 1 ranks", kFarField);
+  fs::remove_all(whole);
+  fs::remove_all(split);
+}
+
+// One material, walls of the same work function, no initial charge: nothing drives a transfer,
+// so every particle and wall cell stays exactly neutral at 2 ranks (a transfer counted on one
+// side of a rank boundary only would show here as non-zero charge).
+TEST(EsMpiNeutral, NeutralParticlesStayNeutral) {
+  const fs::path dir = fresh_dir("neutral");
+  const RunResult r = run_case(dir, 2, {"DES_ES_MODEL=DIPOLE_LR", "DES_TC_WORK_FUNCTION(1)=4.8", "DES_TC_WORK_FUNCTION(2)=4.8",
+                                        "DES_CHARGE_INIT(1)=0.0", "DES_CHARGE_INIT(2)=0.0"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const State s = read_state(dir, {0.0, 0.0});
+  ASSERT_FALSE(s.id.empty());
+  EXPECT_EQ(sum_abs(s.charge), 0.0);
+  EXPECT_EQ(s.particle_charge, 0.0);
+  EXPECT_EQ(s.wall_charge, 0.0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
