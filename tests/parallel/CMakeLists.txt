@@ -71,7 +71,7 @@ target_compile_definitions(test_es_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribo
                                                TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_es_mpi tribofix)
-foreach(group Models Restart Neutral)
+foreach(group Models Restart Neutral Unsupported)
   if(group STREQUAL "Models")
     set(_filter "Models/EsMpi.*")
   else()

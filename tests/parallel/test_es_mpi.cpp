@@ -22,6 +22,7 @@
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -302,6 +303,22 @@ TEST(EsMpiNeutral, NeutralParticlesStayNeutral) {
   EXPECT_EQ(s.particle_charge, 0.0);
   EXPECT_EQ(s.wall_charge, 0.0);
   fs::remove_all(dir);
+}
+
+// What the electrostatics cannot do on several ranks yet stops before work at 2 ranks, exit 1 on
+// every rank (a hang would be the 240 s timeout, 124) and a message naming it.
+TEST(EsMpiUnsupported, PoissonAndAllPairsStopCleanly) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"DES_ES_MODEL=DIPOLE_POISSON"}, "DIPOLE_POISSON' is not parallel yet"},
+      {{"DES_ES_MODEL=COULOMB", "DES_ES_PAIRS=ALL"}, "DES_ES_PAIRS = 'ALL' is not parallel"}};
+  for (const auto& [overrides, message] : cases) {
+    const fs::path dir = fresh_dir("refuse");
+    const RunResult r = run_case(dir, 2, overrides);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "BED_particles_000001.h5"));
+    fs::remove_all(dir);
+  }
 }
 
 }  // namespace
