@@ -48,6 +48,11 @@ bool reduce_over_world(std::span<double> values, MPI_Op op) {
 bool parallel_module(std::string_view name) { return name == "TRIBOCHARGING" || name == "ES_FORCES"; }
 
 bool sum_over_world(std::span<double> values) { return reduce_over_world(values, MPI_SUM); }
-bool max_over_world(std::span<double> values) { return reduce_over_world(values, MPI_MAX); }
+// A maximum is exact, so MPI_Allreduce gives every rank the same bits in one collective.
+bool max_over_world(std::span<double> values) {
+  if (world_ranks().size <= 1 || values.empty()) return true;
+  return MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX,
+                       MPI_COMM_WORLD) == MPI_SUCCESS;
+}
 
 }  // namespace tribofix::run

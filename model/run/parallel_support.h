@@ -32,7 +32,8 @@ int value_of_rank0(int value);
 
 // Collective over MPI_COMM_WORLD when there are several ranks (a no-op on one): each value
 // replaced by its sum / maximum over the ranks, reduced on rank 0 and broadcast so that every
-// rank holds the same bits (the modules' reductions, tfx_allreduce_sum / _max). False on an MPI error.
+// rank holds the same bits (the maximum, exact, by one MPI_Allreduce); the modules' tfx_allreduce_sum /
+// _max. False on an MPI error.
 bool sum_over_world(std::span<double> values);
 bool max_over_world(std::span<double> values);
 
