@@ -182,8 +182,15 @@ class DemStep final : public StepStage {
       // The modules' pair lists over owned + ghost rows: the ghosts cover their ranges (collective).
       for (double range : ctx->pending_pair_ranges) parallel_->cover_range(*solver_, range);
       ctx->cover_pair_range = [this, ctx](double gap) {
+        const double before = parallel_->ghost_distance();
         parallel_->cover_range(*solver_, gap);
         ctx->particles = &solver_->particles();
+        if (parallel_->ghost_distance() != before) {
+          char line[200];
+          std::snprintf(line, sizeof line, "parallel DEM: ghosts within %.4E m for a module's pair list (range %.4E m)",
+                        parallel_->ghost_distance(), gap);
+          services_->log(2, line);
+        }
       };
       ctx->owned_particles = [this] { return parallel_->owned(); };
       ctx->refresh_column = [this](std::size_t column) { parallel_->add_refresh_column(column); };
