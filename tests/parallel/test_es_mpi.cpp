@@ -4,8 +4,8 @@
 // model (COULOMB, DIPOLE, DIPOLE_LR) and on several decompositions must give the same particles:
 // count, ids and total mass exactly; the total charge of particles + walls equal to the serial
 // run's and to the initial charge to round-off; positions, velocities and charges within stated
-// tolerances. A restart written at 2 ranks continues on 1 rank to the uninterrupted 2-rank end
-// state, and neutral particles of one material stay exactly neutral at 2 ranks.
+// tolerances. A restart written at 2 ranks continues on 1 (and on 4) ranks to the uninterrupted
+// 2-rank end state, and neutral particles of one material stay exactly neutral at 2 ranks.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <sys/wait.h>
@@ -285,6 +285,23 @@ TEST(EsMpiRestart, TwoRanksContinueOnOne) {
   const RunResult second = run_case(split, 0, with_model("DIPOLE_LR", {"RUN_TYPE=RESTART_1"}));
   ASSERT_EQ(second.exit_code, 0) << second.output;
   expect_same(read_state(whole), read_state(split), "restart 2 -> 1 ranks", kFarField);
+  fs::remove_all(whole);
+  fs::remove_all(split);
+}
+
+// The same 2-rank restart file continued on 4 ranks (every rank reads the wall charge and the
+// modules' state; the merged field and the reductions must stay consistent there too).
+TEST(EsMpiRestart, TwoRanksContinueOnFour) {
+  const fs::path whole = fresh_dir("restart4_whole");
+  const fs::path split = fresh_dir("restart4_split");
+  const RunResult a = run_case(whole, 2, with_model("DIPOLE_LR", {}));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const RunResult first = run_case(split, 2, with_model("DIPOLE_LR", {"TSTOP=0.01"}));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const RunResult second =
+      run_case(split, 4, with_model("DIPOLE_LR", {"RUN_TYPE=RESTART_1", "NODESI=2", "NODESJ=2"}));
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  expect_same(read_state(whole), read_state(split), "restart 2 -> 4 ranks", kFarField);
   fs::remove_all(whole);
   fs::remove_all(split);
 }
