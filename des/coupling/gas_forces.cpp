@@ -29,21 +29,44 @@ void GasParticleCoupling::prepare(ParticleStore& particles) {
   update_particle_fields(particles);
 }
 
+void GasParticleCoupling::compute_weights(const ParticleStore& particles) {
+  weights_.compute(grid_, settings_.interpolation, particles.real(Real::X), particles.real(Real::Y),
+                   particles.real(Real::Z), particles.size());
+  binned_generation_ = particles.layout_generation();
+  binned_size_ = particles.size();
+}
+
 void GasParticleCoupling::update_particle_fields(const ParticleStore& particles) {
   const std::size_t n = particles.size();
-  weights_.compute(grid_, settings_.interpolation, particles.real(Real::X), particles.real(Real::Y),
-                   particles.real(Real::Z), n);
+  compute_weights(particles);
   scratch_volume_.resize(n);
   const double* r = particles.real(Real::Radius);
   for (std::size_t p = 0; p < n; ++p) scratch_volume_[p] = kFourThirdsPi * r[p] * r[p] * r[p];
-  volume_fractions(grid_, weights_, use_.volume_deposit, scratch_volume_.data(), settings_.epg_clip, eps_s_, eps_g_,
-                   report_);
-  binned_generation_ = particles.layout_generation();
-  binned_size_ = n;
+  if (!scope_) {
+    volume_fractions(grid_, weights_, use_.volume_deposit, scratch_volume_.data(), settings_.epg_clip, eps_s_, eps_g_,
+                     report_);
+    return;
+  }
+  // Several ranks: the owned particles' volumes, summed over the ranks, then ε_s and ε_g from the
+  // sum (the same bits on every rank, so every rank reports the same cells).
+  const std::size_t rows = scope_.owned_rows();
+  deposit(weights_, use_.volume_deposit, scratch_volume_.data(), eps_s_, rows);
+  scope_.sum_over_ranks(eps_s_);
+  if (!finish_volume_fractions(grid_, settings_.epg_clip, eps_s_, eps_g_, report_)) return;
+  count_reported_particles(weights_, rows, report_);
+  std::vector<double> counts(report_.cells.size());
+  for (std::size_t k = 0; k < counts.size(); ++k) counts[k] = static_cast<double>(report_.cells[k].particles);
+  scope_.sum_over_ranks(counts);
+  for (std::size_t k = 0; k < counts.size(); ++k) report_.cells[k].particles = static_cast<std::size_t>(counts[k]);
 }
 
 void GasParticleCoupling::ensure_binned(const ParticleStore& particles) {
-  if (particles.layout_generation() != binned_generation_ || particles.size() != binned_size_)
+  if (particles.layout_generation() == binned_generation_ && particles.size() == binned_size_) return;
+  // Several ranks: a re-sort or migration moves rows, not particles, so the summed ε_s stands; the
+  // sum is collective and this may run on one rank only (at its forces), hence weights only.
+  if (scope_)
+    compute_weights(particles);
+  else
     update_particle_fields(particles);
 }
 
@@ -104,7 +127,9 @@ void GasParticleCoupling::gas_exchange(ParticleStore& particles, const GasFields
   const double inv_vol = 1.0 / grid_.cell_volume();
   const double* v[3] = {particles.real(Real::VX), particles.real(Real::VY), particles.real(Real::VZ)};
   const double* fgp = particles.column(fgp_col_);
-  for (std::size_t p = 0, n = particles.size(); p < n; ++p) {
+  // Several ranks: the owned rows only, then the sum over the ranks (DepositionScope).
+  const std::size_t rows = scope_ ? std::min(scope_.owned_rows(), particles.size()) : particles.size();
+  for (std::size_t p = 0; p < rows; ++p) {
     const double a = fgp[p] * inv_vol;
     if (!use_.drag_deposit) {
       const std::uint32_t c = weights_.own_cell(p);
@@ -120,6 +145,17 @@ void GasParticleCoupling::gas_exchange(ParticleStore& particles, const GasFields
       for (int d = 0; d < 3; ++d) out.source[static_cast<std::size_t>(d)][c[k]] += aw * v[d][p];
     }
   }
+  if (!scope_) return;
+  // One collective for the four arrays: f_gs, source x, y, z.
+  scratch_sum_.resize(4 * cells);
+  std::copy(out.f_gs.begin(), out.f_gs.end(), scratch_sum_.begin());
+  for (std::size_t d = 0; d < 3; ++d)
+    std::copy(out.source[d].begin(), out.source[d].end(), scratch_sum_.begin() + static_cast<std::ptrdiff_t>((d + 1) * cells));
+  scope_.sum_over_ranks(scratch_sum_);
+  std::copy(scratch_sum_.begin(), scratch_sum_.begin() + static_cast<std::ptrdiff_t>(cells), out.f_gs.begin());
+  for (std::size_t d = 0; d < 3; ++d)
+    std::copy(scratch_sum_.begin() + static_cast<std::ptrdiff_t>((d + 1) * cells),
+              scratch_sum_.begin() + static_cast<std::ptrdiff_t>((d + 2) * cells), out.source[d].begin());
 }
 
 void GasParticleCoupling::begin_fluid_step(ParticleStore& particles, const GasFields& gas) {

@@ -28,6 +28,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -60,6 +61,20 @@ struct GasMomentumExchange {
   std::array<std::vector<double>, 3> source;  // N m^-3 (MFIX DRAG_BM)
 };
 
+// Several MPI ranks (docs/parallel.md "CFD-DEM on N ranks"): every rank holds the whole gas grid
+// and a store of its owned particles (rows [0, owned_rows())) followed by ghost copies of foreign
+// ones. Only the owned rows deposit (ε_s, f_gs, source), and sum_over_ranks adds every rank's
+// deposit in place, with the same bits on every rank, so each rank sees the grid a serial run
+// would (to round-off) while interpolation still serves owned and ghost rows alike. sum_over_ranks
+// is collective: GasParticleCoupling calls it only in update_particle_fields (and thus prepare)
+// and gas_exchange, which the caller must reach at the same points on every rank; a change of
+// the store's layout between them (a global rebuild) only recomputes the weights, locally.
+struct DepositionScope {
+  std::function<std::size_t()> owned_rows;
+  std::function<void(std::span<double>)> sum_over_ranks;
+  explicit operator bool() const { return owned_rows && sum_over_ranks; }
+};
+
 // Column names added by GasParticleCoupling::prepare (they follow the particles through
 // re-sorting and restarts).
 inline constexpr const char* kFgpColumn = "f_gp";                                           // kg/s
@@ -72,6 +87,10 @@ class GasParticleCoupling {
   const Grid& grid() const { return grid_; }
   const CouplingSettings& settings() const { return settings_; }
   const StencilUse& use() const { return use_; }
+
+  // Several ranks: before prepare(); see DepositionScope. Without it (one rank) every row deposits.
+  void set_deposition_scope(DepositionScope scope) { scope_ = std::move(scope); }
+  bool distributed() const { return static_cast<bool>(scope_); }
 
   // Adds the per-particle columns (f_gp, drag_fc_*) and bins the particles. Call once after the
   // particles are loaded or restored (the DemSolver's store: dem.particles()).
@@ -104,8 +123,13 @@ class GasParticleCoupling {
   // with `hold`, stores them in drag_fc_* instead.
   void particle_forces(ParticleStore& particles, const GasFields& gas, bool add, bool hold);
 
+  // The weights of every row (owned and ghost) for the current positions, without deposition.
+  void compute_weights(const ParticleStore& particles);
+
   Grid grid_;
   CouplingSettings settings_;
+  DepositionScope scope_;
+  std::vector<double> scratch_sum_;  // the exchange terms packed for sum_over_ranks
   StencilUse use_;
   ParticleWeights weights_;
   std::vector<double> eps_s_, eps_g_;

@@ -118,8 +118,12 @@ void ParticleWeights::compute(const Grid& grid, const InterpolationSettings& s, 
 }
 
 void deposit(const ParticleWeights& w, bool use_stencil, const double* q, std::span<double> sums) {
+  deposit(w, use_stencil, q, sums, w.size());
+}
+
+void deposit(const ParticleWeights& w, bool use_stencil, const double* q, std::span<double> sums, std::size_t rows) {
   std::fill(sums.begin(), sums.end(), 0.0);
-  const std::size_t n = w.size();
+  const std::size_t n = std::min(rows, w.size());
   if (!use_stencil) {
     for (std::size_t p = 0; p < n; ++p) sums[w.own_cell(p)] += q[p];
     return;
@@ -161,8 +165,13 @@ std::string VolumeFractionReport::message(std::size_t max_cells) const {
 void volume_fractions(const Grid& grid, const ParticleWeights& w, bool use_stencil, const double* particle_volume,
                       std::optional<double> epg_clip, std::span<double> eps_s, std::span<double> eps_g,
                       VolumeFractionReport& report) {
-  report.cells.clear();
   deposit(w, use_stencil, particle_volume, eps_s);
+  if (finish_volume_fractions(grid, epg_clip, eps_s, eps_g, report)) count_reported_particles(w, w.size(), report);
+}
+
+bool finish_volume_fractions(const Grid& grid, std::optional<double> epg_clip, std::span<double> eps_s,
+                             std::span<double> eps_g, VolumeFractionReport& report) {
+  report.cells.clear();
   const double inv_vol = 1.0 / grid.cell_volume();
   const double packed = epg_clip ? 1.0 - *epg_clip : 1.0;  // calc_epg_des.f PACKED_EPS
   bool any = false;
@@ -176,9 +185,12 @@ void volume_fractions(const Grid& grid, const ParticleWeights& w, bool use_stenc
       report.cells.push_back({c, grid.ijk(c), eps_s[c], 0, fatal});
     }
   }
-  if (!any) return;
-  // Error path only: particle counts of the reported cells.
-  for (std::size_t p = 0; p < w.size(); ++p) {
+  return any;
+}
+
+void count_reported_particles(const ParticleWeights& w, std::size_t rows, VolumeFractionReport& report) {
+  // Error path only: particle counts of the reported cells (sorted by cell).
+  for (std::size_t p = 0, n = std::min(rows, w.size()); p < n; ++p) {
     const std::uint32_t own = w.own_cell(p);
     const auto it = std::lower_bound(report.cells.begin(), report.cells.end(), static_cast<std::size_t>(own),
                                      [](const OverpackedCell& c, std::size_t v) { return c.cell < v; });

@@ -115,6 +115,10 @@ inline double interpolate(const ParticleWeights& w, std::size_t p, bool use_sten
 // sums[c] = Σ_p q[p] W_pc (or q[p] into the own cell): conservative, Σ_c sums = Σ_p q to
 // round-off. Overwrites sums (size grid.size()).
 void deposit(const ParticleWeights& w, bool use_stencil, const double* q, std::span<double> sums);
+// The same over the rows [0, rows) only (rows <= w.size()): on several MPI ranks the owned
+// particles deposit and their ghost copies, which follow them, do not (docs/parallel.md
+// "CFD-DEM on N ranks").
+void deposit(const ParticleWeights& w, bool use_stencil, const double* q, std::span<double> sums, std::size_t rows);
 
 // A cell whose particles fill it (MFIX calc_epg_des.f, "Error 1100: Unphysical gas phase volume
 // fraction"), or where DES_EPG_CLIP was applied.
@@ -141,5 +145,14 @@ struct VolumeFractionReport {
 void volume_fractions(const Grid& grid, const ParticleWeights& w, bool use_stencil, const double* particle_volume,
                       std::optional<double> epg_clip, std::span<double> eps_s, std::span<double> eps_g,
                       VolumeFractionReport& report);
+
+// volume_fractions in two parts, for a deposit summed over MPI ranks in between:
+// finish_volume_fractions turns the deposited particle volume per cell (eps_s on entry, m^3)
+// into ε_s and ε_g and fills the report without particle counts (cleared first); true when it
+// reported a cell. count_reported_particles then adds the particles of rows [0, rows) whose
+// centre lies in each reported cell.
+bool finish_volume_fractions(const Grid& grid, std::optional<double> epg_clip, std::span<double> eps_s,
+                             std::span<double> eps_g, VolumeFractionReport& report);
+void count_reported_particles(const ParticleWeights& w, std::size_t rows, VolumeFractionReport& report);
 
 }  // namespace tribofix::des::coupling

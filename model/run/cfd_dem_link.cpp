@@ -67,6 +67,7 @@ void CfdDemLink::attach_gas(fluid::GasSolver* solver, bool restarted) {
     grid.cells[static_cast<std::size_t>(a)] = g.cells(a);
   }
   coupling_ = std::make_unique<des::coupling::GasParticleCoupling>(grid, settings_);
+  if (scope_) coupling_->set_deposition_scope(scope_);
   const std::size_t n = g.cell_count();
   for (auto* field : {&u_[0], &u_[1], &u_[2], &grad_p_[0], &grad_p_[1], &grad_p_[2], &rho_, &mu_}) field->assign(n, 0.0);
   if (particles_) coupling_->prepare(*particles_);
@@ -75,6 +76,11 @@ void CfdDemLink::attach_gas(fluid::GasSolver* solver, bool restarted) {
 void CfdDemLink::attach_particles(des::ParticleStore* particles) {
   particles_ = particles;
   if (coupling_) coupling_->prepare(*particles_);
+}
+
+void CfdDemLink::set_deposition_scope(des::coupling::DepositionScope scope) {
+  scope_ = std::move(scope);
+  if (coupling_) coupling_->set_deposition_scope(scope_);
 }
 
 des::coupling::GasFields CfdDemLink::fields() const {

@@ -48,6 +48,11 @@ class CfdDemLink {
   // run must stop: why() says so).
   bool set_user_drag(tfx_drag_hook_fn hook, tfx_context* ctx);
   void attach_particles(des::ParticleStore* particles);
+  // Several MPI ranks (docs/parallel.md "CFD-DEM on N ranks"): the DEM stage's owned rows deposit
+  // and the deposits are summed over the ranks (des::coupling::DepositionScope). Before
+  // attach_particles; the sums are collective, so every rank calls before_gas_step and
+  // end_substep at the same points.
+  void set_deposition_scope(des::coupling::DepositionScope scope);
   bool ready() const { return solver_ && particles_ && coupling_; }
 
   // Before the gas step: eps_g and the exchange terms into the solver. False (and why()) when a
@@ -83,6 +88,7 @@ class CfdDemLink {
   UserDrag user_drag_;
   fluid::GasSolver* solver_ = nullptr;
   des::ParticleStore* particles_ = nullptr;
+  des::coupling::DepositionScope scope_;
   std::unique_ptr<des::coupling::GasParticleCoupling> coupling_;
   des::coupling::GasMomentumExchange exchange_;
   std::array<std::vector<double>, 3> u_, grad_p_;

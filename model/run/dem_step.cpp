@@ -14,6 +14,7 @@
 #include "des/particle_source.h"
 #include "des/wall_charge.h"
 #include "model/parallel/dem_parallel.h"
+#include "model/parallel/replicated_grid.h"
 #include "model/run/usr_context.h"
 
 namespace tribofix::run {
@@ -169,6 +170,7 @@ class DemStep final : public StepStage {
 
     const des::DemSettings& settings = solver_->settings();
     ctx->particles = &solver_->particles();
+    if (link_ && parallel_) connect_parallel_coupling();
     if (link_) link_->attach_particles(&solver_->particles());
     ctx->domain = &solver_->domain();
     pair_lists_ = std::make_unique<des::PairLists>(settings.skin);
@@ -198,7 +200,9 @@ class DemStep final : public StepStage {
     if (!restarted && link_ && deck_.integer("NFACTOR") > 0) {
       SettlingHooks idle;
       const long settling = deck_.integer("NFACTOR");
-      if (!solver_->advance(ctx->time, static_cast<double>(settling) * settings.dtsolid, ctx->gravity, idle)) {
+      if (parallel_) {
+        if (!settle_parallel(ctx, static_cast<double>(settling) * settings.dtsolid)) return;
+      } else if (!solver_->advance(ctx->time, static_cast<double>(settling) * settings.dtsolid, ctx->gravity, idle)) {
         tfx_fail(ctx, ("DEM settling period (NFACTOR): " + solver_->failure()).c_str());
         return;
       }
@@ -238,6 +242,30 @@ class DemStep final : public StepStage {
     }
     // The outputs at the start of a new run; a continued run has them from before its restart.
     if (!restarted) end_step_outputs(ctx);
+  }
+
+  // Several ranks, NFACTOR: the settling substeps with the ghosts kept up to date; every rank
+  // agrees on the outcome (as advance() does). False (ctx failed) on every rank alike.
+  bool settle_parallel(tfx_context* ctx, double duration) {
+    ParallelSettlingHooks hooks(*parallel_, *solver_);
+    const bool ok = solver_->advance(ctx->time, duration, ctx->gravity, hooks);
+    const bool collective = parallel_->collective_failure();
+    if (!collective && parallel_->agree(ok)) return true;
+    const std::string mine = collective ? parallel_->failure() : ok ? std::string() : solver_->failure();
+    tfx_fail(ctx, ("DEM settling period (NFACTOR): " + parallel_->failure_text(mine)).c_str());
+    return false;
+  }
+
+  // Several ranks, CFD-DEM (docs/parallel.md "CFD-DEM on N ranks"): the gas grid is replicated;
+  // the coupling deposits this rank's owned rows only and sums the deposits over the ranks in
+  // rank order (parallel::ReplicatedGrid), so every rank's gas step gets the same inputs.
+  void connect_parallel_coupling() {
+    replicated_ = std::make_shared<parallel::ReplicatedGrid>(MPI_COMM_WORLD);
+    parallel::DemParallel* parallel = parallel_.get();
+    des::coupling::DepositionScope scope;
+    scope.owned_rows = [parallel] { return parallel->owned(); };
+    scope.sum_over_ranks = [grid = replicated_](std::span<double> values) { grid->sum(values); };
+    link_->set_deposition_scope(std::move(scope));
   }
 
   // Several ranks: only the cases the parallel DEM supports (model/run/parallel_support.h lets
@@ -448,6 +476,24 @@ class DemStep final : public StepStage {
     bool acts_at(des::DesCallPoint) const override { return false; }
   };
 
+  // Several ranks: the NFACTOR settling substeps still refresh the ghosts (or rebuild) after
+  // each substep; nothing else acts.
+  class ParallelSettlingHooks final : public des::DesHooks {
+   public:
+    ParallelSettlingHooks(parallel::DemParallel& parallel, des::DemSolver& solver)
+        : parallel_(parallel), solver_(solver) {}
+    bool call(des::DesCallPoint point, double, double) override {
+      return point != des::DesCallPoint::Usr2 || parallel_.after_substep(solver_);
+    }
+    bool wants_contact_events() const override { return false; }
+    bool contact_events(std::span<const tfx_contact_event>) override { return true; }
+    bool acts_at(des::DesCallPoint point) const override { return point == des::DesCallPoint::Usr2; }
+
+   private:
+    parallel::DemParallel& parallel_;
+    des::DemSolver& solver_;
+  };
+
   // The modules' usrN_des hooks and contact events, with ctx updated for them.
   class Hooks final : public des::DesHooks {
    public:
@@ -466,10 +512,15 @@ class DemStep final : public StepStage {
           if (link_) link_->add_particle_forces();
           return services_.call_hooks(&usr::Module::usr1_des);
         case des::DesCallPoint::Usr2:
-          if (link_) link_->end_substep();
+          if (link_ && !parallel_) link_->end_substep();
           if (!services_.call_hooks(&usr::Module::usr2_des)) return false;
-          // Parallel: the ghosts' update (or the global rebuild) after every substep.
-          return !parallel_ || parallel_->after_substep(*solver_);
+          if (!parallel_) return true;
+          // Parallel: the ghosts' update (or the global rebuild) after every substep. CFD-DEM
+          // re-bins after it: its deposit sum is collective, and a rank whose substep failed
+          // meets the others in after_substep's message (DemParallel::agree), never in the sum.
+          if (!parallel_->after_substep(*solver_)) return false;
+          if (link_) link_->end_substep();
+          return true;
         case des::DesCallPoint::Usr3: return services_.call_hooks(&usr::Module::usr3_des);
       }
       return true;
@@ -507,6 +558,7 @@ class DemStep final : public StepStage {
   // Several ranks (else null): the decomposition, and rank 0's gathered particles for the outputs
   // and the restart with the list built over them.
   std::unique_ptr<parallel::DemParallel> parallel_;
+  std::shared_ptr<parallel::ReplicatedGrid> replicated_;  // CFD-DEM on several ranks: the deposit sums
   des::ParticleStore gathered_;
   std::unique_ptr<des::NeighborList> gathered_list_;
   tfx_context* ctx_ = nullptr;

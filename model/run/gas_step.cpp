@@ -12,6 +12,8 @@
 #include "model/fluid/gas_snapshot.h"
 #include "model/fluid/gas_vtk.h"
 #include "model/fluid/time_step_control.h"
+#include "model/parallel/replicated_grid.h"
+#include "model/run/parallel_support.h"
 #include "model/run/usr_context.h"
 
 namespace tribofix::run {
@@ -150,6 +152,11 @@ class GasStep final : public StepStage {
       tfx_fail(ctx, ("the gas solver could not be set up:" + messages).c_str());
       return;
     }
+    // Several ranks (CFD-DEM only, model/run/parallel_support.h): every rank holds the whole gas
+    // and runs the same step (docs/parallel.md "CFD-DEM on N ranks"); rank 0 writes its files.
+    const WorldRanks world = world_ranks();
+    writer_ = world.rank == 0;
+    if (world.size > 1) replicated_ = std::make_unique<parallel::ReplicatedGrid>(MPI_COMM_WORLD);
     snapshots_ = std::make_unique<fluid::GasSnapshots>(run_dir_, ctx->run_name, snapshot_interval(deck_));
     try {
       if (restarted) {
@@ -184,6 +191,10 @@ class GasStep final : public StepStage {
                   fluid::linear_method_name(s.momentum[0].method), fluid::limiter_name(s.convection[0]),
                   fluid::linear_method_name(s.pressure.method), s.max_iterations, s.tolerance, s.dt_factor);
     services.log(2, line);
+    if (replicated_)
+      services.log(2, "gas: replicated on " + std::to_string(replicated_->ranks()) +
+                          " ranks (each deposits its own particles, the deposits are summed in rank order, every rank "
+                          "solves the same step; the fields' fingerprint is compared across the ranks after each step)");
     flow_axis_ = main_flow_axis();
     monitor_ = std::make_unique<des::io::MonitorCsv>(run_dir_ / (ctx->run_name + "_gas_monitor.csv"),
                                                      des::io::superseded_folder(run_dir_, ctx->run_name));
@@ -199,19 +210,22 @@ class GasStep final : public StepStage {
                                "wall_gas_output_s", "wall_other_s", "fluid_steps", "outer_iterations_total"})
       timing_->add_column(column);
     try {
-      timing_->start(restarted, ctx->time);
-      monitor_->start(restarted, ctx->time);
       vtk_ = std::make_unique<fluid::GasVtkOutput>(fluid::gas_vtk_regions_from_deck(deck_), run_dir_,
                                                     des::io::superseded_folder(run_dir_, ctx->run_name));
-      vtk_->start(ctx->time, ctx->dt, restarted);
-      if (!restarted) {
-        vtk_->maybe_write(*solver_, ctx->time, ctx->dt);
-        snapshots_->maybe_write(*solver_, ctx->time, true);
-        write_monitor(ctx->time, ctx->dt);
+      if (writer_) {
+        timing_->start(restarted, ctx->time);
+        monitor_->start(restarted, ctx->time);
+        vtk_->start(ctx->time, ctx->dt, restarted);
+        if (!restarted) {
+          vtk_->maybe_write(*solver_, ctx->time, ctx->dt);
+          snapshots_->maybe_write(*solver_, ctx->time, true);
+          write_monitor(ctx->time, ctx->dt);
+        }
       }
     } catch (const std::exception& e) {
       tfx_fail(ctx, e.what());
     }
+    follow_rank0_failure(ctx);
   }
 
   IterationResult iterate(tfx_context* ctx) override {
@@ -250,6 +264,12 @@ class GasStep final : public StepStage {
     ++iterations_;
     if (status == fluid::OuterStatus::Converged) {
       in_step_ = false;
+      if (replicated_ && !replicated_->same_on_every_rank(gas_fingerprint())) {
+        services_->log(0, "gas at t = " + sci(ctx->time) + " s: the replicated gas fields differ between the MPI ranks "
+                          "after the step (their fingerprints of P_G, EP_G, U_G, V_G, W_G differ): the ranks would "
+                          "take different decisions; the run stops on every rank (run it on 1 rank and report this)");
+        return IterationResult::Diverged;
+      }
       if (link_) link_->after_gas_step();  // the fields the DEM substeps of this step see
       return IterationResult::Converged;
     }
@@ -298,18 +318,21 @@ class GasStep final : public StepStage {
     services_->log(3, line);
     last_iterations_ = iterations_;
     try {
-      snapshots_->maybe_write(*solver_, ctx->time);
-      vtk_->maybe_write(*solver_, ctx->time, step_dt);
-      write_monitor(ctx->time, step_dt);
+      if (writer_) {
+        snapshots_->maybe_write(*solver_, ctx->time);
+        vtk_->maybe_write(*solver_, ctx->time, step_dt);
+        write_monitor(ctx->time, step_dt);
+      }
     } catch (const std::exception& e) {
       tfx_fail(ctx, e.what());
     }
     ++fluid_steps_;
     try {
-      write_timing(ctx->time, started);
+      if (writer_) write_timing(ctx->time, started);
     } catch (const std::exception& e) {
       tfx_fail(ctx, e.what());
     }
+    follow_rank0_failure(ctx);
     const double next = control_.after_success(ctx->dt, iterations_);
     if (next != ctx->dt)
       services_->log(3, "gas: DT " + sci(ctx->dt) + " s -> " + sci(next) + " s (outer iterations per simulated second)");
@@ -320,6 +343,22 @@ class GasStep final : public StepStage {
   // The DT of the step just done (the run loop restores the nominal DT before end_step; only the
   // shortened last step differs).
   double step_dt_of(const tfx_context* ctx) const { return ctx->dt; }
+
+  // Several ranks: rank 0 writes the gas files; when that failed, every rank stops with it (the
+  // others would wait for rank 0 in the next collective). No-op on one rank.
+  void follow_rank0_failure(tfx_context* ctx) const {
+    if (!replicated_) return;
+    if (value_of_rank0(ctx->failed ? 1 : 0) != 0 && !ctx->failed)
+      tfx_fail(ctx, "rank 0 could not write the gas outputs (its log says why)");
+  }
+
+  // The fields a replicated gas step must leave identical on every rank.
+  std::uint64_t gas_fingerprint() const {
+    std::uint64_t h = parallel::fingerprint(solver_->pressure_field());
+    h = parallel::fingerprint(solver_->volume_fraction_field(), h);
+    for (int a = 0; a < 3; ++a) h = parallel::fingerprint(solver_->face_velocities(a), h);
+    return h;
+  }
 
   // The axis of the first inflow region's normal, else of gravity, else y.
   int main_flow_axis() const {
@@ -394,6 +433,8 @@ class GasStep final : public StepStage {
   std::unique_ptr<des::io::MonitorCsv> monitor_;
   std::unique_ptr<fluid::GasVtkOutput> vtk_;
   GasRestartSection section_;
+  bool writer_ = true;                                  // rank 0 (or the only rank) writes the files
+  std::unique_ptr<parallel::ReplicatedGrid> replicated_;  // several ranks: the replication check
   bool in_step_ = false;
   int iterations_ = 0;
   int last_iterations_ = 0;

@@ -16,9 +16,10 @@ struct WorldRanks {
 };
 WorldRanks world_ranks();
 
-// Why this deck cannot run on several ranks yet (empty: it can): the parallel path is the pure
-// granular DEM (SOLIDS_MODEL(1) = 'DEM', RO_G0 = 0). The modules that act on particles (the
-// electrostatics, tribocharging, case plugins) are refused by the run loop by name.
+// Why this deck cannot run on several ranks yet (empty: it can): the parallel path is the DEM
+// (SOLIDS_MODEL(1) = 'DEM'), pure granular or CFD-DEM with the gas replicated on every rank; a
+// gas without particles is refused. The modules that act on particles (the electrostatics,
+// tribocharging, case plugins) are refused by the run loop by name.
 std::vector<std::string> parallel_blockers(const input::Deck& deck);
 
 // Collective over MPI_COMM_WORLD when there are several ranks: rank 0's value on every rank.

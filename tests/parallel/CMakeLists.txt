@@ -25,6 +25,7 @@ tribofix_mpi_test(test_decomposition)
 tribofix_mpi_test(test_halo)
 tribofix_mpi_test(test_particles)
 tribofix_mpi_test(test_particle_io)
+tribofix_mpi_test(test_replicated_grid)
 
 # N -> M restart: a file written by 2 ranks, read at 1 and at 4 ranks (separate mpirun runs; the
 # fixture orders them and ctest -R of a reader pulls the writer in).
@@ -59,5 +60,27 @@ foreach(group Pour Monitor Restart Unsupported)
   endif()
   add_test(NAME parallel.dem_mpi.${group} COMMAND test_dem_mpi --gtest_filter=${_filter})
   set_tests_properties(parallel.dem_mpi.${group} PROPERTIES
+    LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
+endforeach()
+
+# CFD-DEM on several ranks (tests/parallel/cases/fluid_bed, the gas replicated): serial against
+# mpirun -np 1, 2 (slabs, METIS) and 4; a 2 -> 1 rank restart; an overpacked cell and a pure-CFD
+# case stop every rank. Like test_dem_mpi, a plain GoogleTest program that starts the runs.
+add_executable(test_cfd_dem_mpi test_cfd_dem_mpi.cpp)
+target_link_libraries(test_cfd_dem_mpi PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
+target_compile_definitions(test_cfd_dem_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                                    TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(test_cfd_dem_mpi tribofix)
+foreach(group Bed Restart Stops)
+  if(group STREQUAL "Bed")
+    set(_filter "Layouts/CfdDemMpiBed.*")
+  elseif(group STREQUAL "Restart")
+    set(_filter "CfdDemMpi.Restart*")
+  else()
+    set(_filter "CfdDemMpi.Overpacked*:CfdDemMpi.PureCfd*")
+  endif()
+  add_test(NAME parallel.cfd_dem_mpi.${group} COMMAND test_cfd_dem_mpi --gtest_filter=${_filter})
+  set_tests_properties(parallel.cfd_dem_mpi.${group} PROPERTIES
     LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
 endforeach()

@@ -251,7 +251,8 @@ TEST(DemMpi, UnsupportedCasesStopCleanly) {
     const RunResult r = run_case(dir, 2, {});
     EXPECT_EQ(r.exit_code, 1) << r.output;  // 124 would be the timeout: a hang
     EXPECT_NE(r.output.find("cannot run on 2 MPI ranks"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("gas solver"), std::string::npos) << r.output;
+    // CFD-DEM runs on several ranks (test_cfd_dem_mpi); the tutorial's modules stop it.
+    EXPECT_NE(r.output.find("are not parallel yet"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "SIPPOLA_COLUMN.LOG") && slurp(dir / "SIPPOLA_COLUMN.LOG").find("t = ") != std::string::npos);
     fs::remove_all(dir);
   }

@@ -1,0 +1,328 @@
+// CFD-DEM on several ranks through the real executable (docs/parallel.md "CFD-DEM on N ranks"):
+// the fluidized bed of tests/parallel/cases/fluid_bed run serially and under `mpirun -np N
+// tribofix` on several decompositions. The gas is replicated: each rank deposits its owned
+// particles, the deposits are summed in rank order, every rank solves the same gas step (the run
+// itself stops if the fields' fingerprints differ between the ranks after a step, so a run that
+// ends with exit 0 had the same gas on every rank). Checked against the serial run: the same
+// particles (count, ids, total mass exactly), positions, velocities, the gas pressure and the
+// bed pressure drop monitor within tolerances measured on this case (the deposit sums are added
+// in another order, and the round-off grows in the dense bed: see kPositionTolerance); the gas
+// files written once (rank 0); a restart written at 2 ranks continued on 1 rank; an overpacked
+// cell and a pure-CFD case stop every rank with one message.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kCase = fs::path(TRIBOFIX_SOURCE_DIR) / "tests/parallel/cases/fluid_bed/mfix.dat";
+// Measured at TSTOP = 6 ms (2 ranks, slabs): max |dx| 1.1e-12 m, max |dv| 1.0e-8 m/s, P_G 5e-10
+// Pa, bed pressure drop 8e-12 relative; at 4 ms 2e-15 m and 7e-12 m/s; at 10 ms already 5e-6 m
+// and 1.4e-2 m/s (the round-off grows about 1000-fold per ms). The tolerances leave about 1000x
+// room over the 6 ms values and are far below what a wrong deposit gives (ghosts deposited too:
+// see docs/parallel.md).
+constexpr double kPositionTolerance = 1e-9;   // m (276 um beads)
+constexpr double kVelocityTolerance = 1e-5;   // m/s (mean |v| about 8e-3 m/s)
+constexpr double kPressureTolerance = 1e-6;   // Pa, P_G of every cell
+constexpr double kPressureDropTolerance = 1e-8;  // relative, every row of the gas monitor
+
+std::string quote(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string output;  // stdout + stderr
+};
+
+// ranks = 0: the plain executable; else mpirun -np ranks. A 240 s timeout turns a hang into 124.
+RunResult run_case(const fs::path& dir, int ranks, const std::vector<std::string>& args) {
+  std::string command = "cd " + quote(dir.string()) + " && timeout 240 ";
+  if (ranks > 0)
+    command += quote(TRIBOFIX_MPIEXEC) + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
+  command += quote(TRIBOFIX_EXE) + " -f mfix.dat";
+  for (const std::string& a : args) command += " " + quote(a);
+  command += " > run_output.txt 2>&1 < /dev/null";
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = slurp(dir / "run_output.txt");
+  return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("tribofix_cfd_dem_mpi_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kCase, dir / "mfix.dat");
+  return dir;
+}
+
+template <class T>
+std::vector<T> read_dataset(hid_t file, const char* name, hid_t type) {
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) return {};
+  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+  if (set < 0) return {};
+  const hid_t space = H5Dget_space(set);
+  const auto count = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  std::vector<T> values(count);
+  H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+  H5Sclose(space);
+  H5Dclose(set);
+  return values;
+}
+
+// The final snapshot: particles sorted by id, and the gas group's P_G.
+struct State {
+  std::vector<long long> id;
+  std::vector<double> position, velocity, mass;  // 3, 3, 1 per particle
+  std::vector<double> pressure;                   // /gas/P_G
+  double time = 0.0;
+};
+
+State read_state(const fs::path& file) {
+  State s;
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (h5 < 0) return s;
+  const auto id = read_dataset<long long>(h5, "id", H5T_NATIVE_LLONG);
+  const auto x = read_dataset<double>(h5, "position", H5T_NATIVE_DOUBLE);
+  const auto v = read_dataset<double>(h5, "velocity", H5T_NATIVE_DOUBLE);
+  const auto m = read_dataset<double>(h5, "mass", H5T_NATIVE_DOUBLE);
+  s.pressure = read_dataset<double>(h5, "/gas/P_G", H5T_NATIVE_DOUBLE);
+  const hid_t attr = H5Aopen(h5, "time", H5P_DEFAULT);
+  if (attr >= 0) {
+    H5Aread(attr, H5T_NATIVE_DOUBLE, &s.time);
+    H5Aclose(attr);
+  }
+  H5Fclose(h5);
+  std::vector<std::size_t> order(id.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  for (std::size_t k : order) {
+    s.id.push_back(id[k]);
+    for (int c = 0; c < 3; ++c) {
+      s.position.push_back(x[3 * k + c]);
+      s.velocity.push_back(v[3 * k + c]);
+    }
+    s.mass.push_back(m[k]);
+  }
+  return s;
+}
+
+fs::path final_snapshot(const fs::path& dir) { return dir / "BED_particles_000002.h5"; }  // t = 6 ms
+
+// The rows of a CSV monitor (numbers only; the header skipped), and the index of a column.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::size_t column(const std::string& name) const {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  }
+};
+
+Csv read_csv(const fs::path& file) {
+  Csv csv;
+  std::istringstream in(slurp(file));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::istringstream s(line);
+    for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+    if (!std::isdigit(static_cast<unsigned char>(line[0])) && line[0] != '-') {
+      csv.header = cells;
+      continue;
+    }
+    std::vector<double> row;
+    for (const std::string& c : cells) row.push_back(std::stod(c));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+std::size_t count_files(const fs::path& dir, const std::string& prefix, const std::string& suffix) {
+  std::size_t n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with(prefix) && name.ends_with(suffix)) ++n;
+  }
+  return n;
+}
+
+// Exact count, ids, mass and time; positions, velocities and the gas pressure within the
+// tolerances (exactly equal when `exact`). Prints what it got.
+void expect_same(const State& a, const State& b, const std::string& what, bool exact = false) {
+  ASSERT_FALSE(a.id.empty()) << what;
+  ASSERT_EQ(a.id.size(), b.id.size()) << what << ": particle count";
+  EXPECT_EQ(a.id, b.id) << what << ": ids";
+  EXPECT_DOUBLE_EQ(a.time, b.time) << what;
+  double mass_a = 0.0, mass_b = 0.0;
+  for (std::size_t i = 0; i < a.mass.size(); ++i) {
+    mass_a += a.mass[i];
+    mass_b += b.mass[i];
+  }
+  EXPECT_EQ(mass_a, mass_b) << what << ": total mass (summed in id order)";
+  double dx = 0.0, dv = 0.0, dp = 0.0;
+  for (std::size_t i = 0; i < a.position.size(); ++i) {
+    dx = std::max(dx, std::abs(a.position[i] - b.position[i]));
+    dv = std::max(dv, std::abs(a.velocity[i] - b.velocity[i]));
+  }
+  ASSERT_FALSE(a.pressure.empty()) << what << ": no /gas/P_G in the snapshot";
+  ASSERT_EQ(a.pressure.size(), b.pressure.size()) << what;
+  for (std::size_t c = 0; c < a.pressure.size(); ++c) dp = std::max(dp, std::abs(a.pressure[c] - b.pressure[c]));
+  const bool identical = a.position == b.position && a.velocity == b.velocity && a.pressure == b.pressure;
+  std::cout << "[ compare  ] " << what << ": " << a.id.size() << " particles, max |dx| = " << dx
+            << " m, max |dv| = " << dv << " m/s, max |dP_G| = " << dp << " Pa" << (identical ? " (bit-identical)" : "")
+            << "\n";
+  if (exact) {
+    EXPECT_TRUE(identical) << what << ": expected bit-identical";
+    return;
+  }
+  EXPECT_LE(dx, kPositionTolerance) << what;
+  EXPECT_LE(dv, kVelocityTolerance) << what;
+  EXPECT_LE(dp, kPressureTolerance) << what;
+}
+
+// The gas monitor (rank 0's): the same rows, the bed pressure drop within the tolerance.
+void expect_same_pressure_drop(const fs::path& reference, const fs::path& run, const std::string& what) {
+  const Csv a = read_csv(reference / "BED_gas_monitor.csv"), b = read_csv(run / "BED_gas_monitor.csv");
+  ASSERT_EQ(a.rows.size(), b.rows.size()) << what << ": gas monitor rows (written once, by rank 0)";
+  ASSERT_GE(a.rows.size(), 31u) << what;
+  const std::size_t column = a.column("pressure_drop_faces_pa");
+  ASSERT_LT(column, a.header.size());
+  ASSERT_EQ(a.header, b.header);
+  double worst = 0.0;
+  for (std::size_t r = 0; r < a.rows.size(); ++r) {
+    EXPECT_EQ(a.rows[r][0], b.rows[r][0]) << what << ": time of row " << r;
+    const double x = a.rows[r][column], y = b.rows[r][column];
+    worst = std::max(worst, std::abs(x - y) / std::max(std::abs(x), 1e-300));
+  }
+  std::cout << "[ compare  ] " << what << ": bed pressure drop " << a.rows.back()[column] << " Pa at the end, max "
+            << "relative difference " << worst << " over " << a.rows.size() << " rows\n";
+  EXPECT_LE(worst, kPressureDropTolerance) << what;
+}
+
+// The serial reference, once per process; its folder (read for the monitors) goes at exit.
+const fs::path& serial_reference() {
+  struct Reference {
+    fs::path dir = fresh_dir("serial");
+    Reference() {
+      const RunResult r = run_case(dir, 0, {});
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+    }
+    ~Reference() { fs::remove_all(dir); }
+  };
+  static const Reference reference;
+  return reference.dir;
+}
+
+struct Layout {
+  const char* name;
+  int ranks;
+  std::vector<std::string> overrides;
+};
+
+class CfdDemMpiBed : public ::testing::TestWithParam<Layout> {};
+
+TEST_P(CfdDemMpiBed, SameBedAsTheSerialRun) {
+  const Layout& layout = GetParam();
+  const fs::path& reference = serial_reference();
+  const fs::path dir = fresh_dir(layout.name);
+  const RunResult r = run_case(dir, layout.ranks, layout.overrides);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  if (layout.ranks > 1) {
+    const std::string n = std::to_string(layout.ranks);
+    EXPECT_NE(r.output.find("parallel DEM: " + n + " ranks"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("gas: replicated on " + n + " ranks"), std::string::npos) << r.output;
+  }
+  // mpirun -np 1 is the serial path: the same bits.
+  expect_same(read_state(final_snapshot(reference)), read_state(final_snapshot(dir)), layout.name, layout.ranks == 1);
+  expect_same_pressure_drop(reference, dir, layout.name);
+  // The gas files, once each (rank 0): the gas monitor above, the timing rows, the .vtu frames.
+  EXPECT_EQ(read_csv(dir / "BED_timing.csv").rows.size(), read_csv(reference / "BED_timing.csv").rows.size());
+  EXPECT_EQ(count_files(dir, "GAS_", ".vtu"), 3u);
+  EXPECT_EQ(count_files(dir, "BED_gas_", ".h5"), count_files(reference, "BED_gas_", ".h5"));
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Layouts, CfdDemMpiBed,
+    // np2_slabs: NODESJ = 2 (the default) cuts at y = 3 mm, inside the bed; np4_blocks: four
+    // vertical columns, each through the whole bed; np2_metis: particle-weighted METIS parts.
+    ::testing::Values(Layout{"np1", 1, {}}, Layout{"np2_slabs", 2, {}},
+                      Layout{"np2_metis", 2, {"DOMAIN_DECOMPOSITION=METIS"}},
+                      Layout{"np4_blocks", 4, {"NODESI=2", "NODESJ=1", "NODESK=2"}}),
+    [](const ::testing::TestParamInfo<Layout>& param) { return std::string(param.param.name); });
+
+// A restart written by 2 ranks at 3 ms (gas written by rank 0, the particles gathered there),
+// continued on 1 rank to 6 ms, ends where the serial run ends (the first 3 ms summed on 2 ranks).
+TEST(CfdDemMpi, RestartFromTwoRanksContinuesOnOne) {
+  const fs::path& reference = serial_reference();
+  const fs::path dir = fresh_dir("restart");
+  const RunResult first = run_case(dir, 2, {"TSTOP=0.003"});
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_TRUE(fs::exists(dir / "BED_RES.h5"));
+  const RunResult second = run_case(dir, 0, {"RUN_TYPE=RESTART_1"});
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  expect_same(read_state(final_snapshot(reference)), read_state(final_snapshot(dir)), "restart 2 -> 1 ranks");
+  expect_same_pressure_drop(reference, dir, "restart 2 -> 1 ranks");
+  fs::remove_all(dir);
+}
+
+// An overpacked cell (cells of 0.25 mm hold about one 276 um bead) stops every rank at the first
+// gas step, with the message once (rank 0's log); a hang would show as the 240 s timeout (124).
+TEST(CfdDemMpi, OverpackedCellStopsEveryRankWithOneMessage) {
+  const fs::path dir = fresh_dir("overpacked");
+  const RunResult r = run_case(dir, 2, {"IMAX=16", "JMAX=24", "KMAX=16"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const std::string text = "overpacked cells at t = ";
+  const std::size_t first = r.output.find(text);
+  ASSERT_NE(first, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(text, first + 1), std::string::npos) << "the message came out more than once:\n" << r.output;
+  EXPECT_NE(r.output.find("MFIX Error 1100"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+// A gas without particles (pure CFD) is still refused on several ranks: the gas solve is not
+// distributed, only replicated for CFD-DEM.
+TEST(CfdDemMpi, PureCfdIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("tribofix_cfd_dem_mpi_cfd_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "mfix.dat") << "RUN_NAME = 'CFD'\nRUN_TYPE = 'NEW'\nTIME = 0.0  TSTOP = 0.001  DT = 1.0E-4\n"
+                                     "X_MIN = 0.0  X_MAX = 0.01  Y_MIN = 0.0  Y_MAX = 0.01  Z_MIN = 0.0  Z_MAX = 0.01\n"
+                                     "IMAX = 4  JMAX = 4  KMAX = 4\nRO_G0 = 1.2  MU_G0 = 1.8E-5\nMMAX = 0\n"
+                                     "IC_X_W(1) = 0.0  IC_X_E(1) = 0.01  IC_Y_S(1) = 0.0  IC_Y_N(1) = 0.01\n"
+                                     "IC_Z_B(1) = 0.0  IC_Z_T(1) = 0.01  IC_EP_G(1) = 1.0\n"
+                                     "IC_U_G(1) = 0.0  IC_V_G(1) = 0.0  IC_W_G(1) = 0.0\n";
+  const RunResult r = run_case(dir, 2, {});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot run on 2 MPI ranks"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("pure CFD"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace
