@@ -64,7 +64,7 @@ foreach(group Pour Monitor Restart Unsupported)
 endforeach()
 
 # CFD-DEM on several ranks (tests/parallel/cases/fluid_bed, the gas replicated): serial against
-# mpirun -np 1, 2 (slabs, METIS) and 4; a 2 -> 1 rank restart; an overpacked cell and a pure-CFD
+# mpirun -np 1, 2 (slabs, METIS) and 4; GARG_2012 and SQUARE_DPVM at 2 ranks; a 2 -> 1 rank restart; an overpacked cell and a pure-CFD
 # case stop every rank. Like test_dem_mpi, a plain GoogleTest program that starts the runs.
 add_executable(test_cfd_dem_mpi test_cfd_dem_mpi.cpp)
 target_link_libraries(test_cfd_dem_mpi PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
@@ -72,9 +72,11 @@ target_compile_definitions(test_cfd_dem_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:
                                                     TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_cfd_dem_mpi tribofix)
-foreach(group Bed Restart Stops)
+foreach(group Bed Schemes Restart Stops)
   if(group STREQUAL "Bed")
     set(_filter "Layouts/CfdDemMpiBed.*")
+  elseif(group STREQUAL "Schemes")
+    set(_filter "Schemes/CfdDemMpiScheme.*")
   elseif(group STREQUAL "Restart")
     set(_filter "CfdDemMpi.Restart*")
   else()

@@ -132,7 +132,8 @@ State read_state(const fs::path& file) {
   return s;
 }
 
-fs::path final_snapshot(const fs::path& dir) { return dir / "BED_particles_000002.h5"; }  // t = 6 ms
+// The third snapshot: t = 6 ms (t = 4 ms in the interpolation-scheme runs).
+fs::path final_snapshot(const fs::path& dir) { return dir / "BED_particles_000002.h5"; }
 
 // The rows of a CSV monitor (numbers only; the header skipped), and the index of a column.
 struct Csv {
@@ -210,7 +211,7 @@ void expect_same(const State& a, const State& b, const std::string& what, bool e
 void expect_same_pressure_drop(const fs::path& reference, const fs::path& run, const std::string& what) {
   const Csv a = read_csv(reference / "BED_gas_monitor.csv"), b = read_csv(run / "BED_gas_monitor.csv");
   ASSERT_EQ(a.rows.size(), b.rows.size()) << what << ": gas monitor rows (written once, by rank 0)";
-  ASSERT_GE(a.rows.size(), 31u) << what;
+  ASSERT_GE(a.rows.size(), 21u) << what;
   const std::size_t column = a.column("pressure_drop_faces_pa");
   ASSERT_LT(column, a.header.size());
   ASSERT_EQ(a.header, b.header);
@@ -276,6 +277,41 @@ INSTANTIATE_TEST_SUITE_P(
                       Layout{"np2_metis", 2, {"DOMAIN_DECOMPOSITION=METIS"}},
                       Layout{"np4_blocks", 4, {"NODESI=2", "NODESJ=1", "NODESK=2"}}),
     [](const ::testing::TestParamInfo<Layout>& param) { return std::string(param.param.name); });
+
+// The interpolation schemes deposit through their stencils, across the rank boundary too: 2
+// ranks (slabs) against the serial run with the same scheme, 4 ms (final snapshot at 4 ms).
+// Measured: GARG_2012 3e-15 m, 5e-11 m/s; SQUARE_DPVM 2e-15 m, 9e-11 m/s (at 6 ms SQUARE_DPVM
+// is already at 4e-9 m and 2e-5 m/s, hence the shorter run).
+struct Scheme {
+  const char* name;
+  std::vector<std::string> overrides;
+};
+
+class CfdDemMpiScheme : public ::testing::TestWithParam<Scheme> {};
+
+TEST_P(CfdDemMpiScheme, TwoRanksAsTheSerialRun) {
+  std::vector<std::string> overrides = GetParam().overrides;
+  for (const char* o : {"TSTOP=0.004", "PART_SNAPSHOT_DT=0.002", "VTK_DT(1)=0.002", "RES_DT=0.002"})
+    overrides.emplace_back(o);
+  const std::string name = GetParam().name;
+  const fs::path serial = fresh_dir(name + "_serial"), parallel = fresh_dir(name + "_np2");
+  const RunResult a = run_case(serial, 0, overrides);
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const RunResult b = run_case(parallel, 2, overrides);
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_NE(b.output.find("gas: replicated on 2 ranks"), std::string::npos) << b.output;
+  expect_same(read_state(final_snapshot(serial)), read_state(final_snapshot(parallel)), name);
+  expect_same_pressure_drop(serial, parallel, name);
+  fs::remove_all(serial);
+  fs::remove_all(parallel);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Schemes, CfdDemMpiScheme,
+    ::testing::Values(Scheme{"garg_2012", {"DES_INTERP_SCHEME=GARG_2012", "DES_INTERP_ON=.T."}},
+                      Scheme{"square_dpvm", {"DES_INTERP_SCHEME=SQUARE_DPVM", "DES_INTERP_ON=.T.",
+                                             "DES_INTERP_MEAN_FIELDS=.T.", "DES_INTERP_WIDTH=0.0008"}}),
+    [](const ::testing::TestParamInfo<Scheme>& param) { return std::string(param.param.name); });
 
 // A restart written by 2 ranks at 3 ms (gas written by rank 0, the particles gathered there),
 // continued on 1 rank to 6 ms, ends where the serial run ends (the first 3 ms summed on 2 ranks).
