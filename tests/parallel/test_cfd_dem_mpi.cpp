@@ -7,7 +7,7 @@
 // particles (count, ids, total mass exactly), positions, velocities, the gas pressure and the
 // bed pressure drop monitor within tolerances measured on this case (the deposit sums are added
 // in another order, and the round-off grows in the dense bed: see kPositionTolerance); the gas
-// files written once (rank 0); a restart written at 2 ranks continued on 1 rank; an overpacked
+// files written once (rank 0); restarts 2 -> 1 and 1 -> 2 ranks; an overpacked
 // cell and a pure-CFD case stop every rank with one message.
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -308,7 +308,8 @@ TEST_P(CfdDemMpiScheme, TwoRanksAsTheSerialRun) {
 
 INSTANTIATE_TEST_SUITE_P(
     Schemes, CfdDemMpiScheme,
-    ::testing::Values(Scheme{"garg_2012", {"DES_INTERP_SCHEME=GARG_2012", "DES_INTERP_ON=.T."}},
+    // garg_2012_nfactor: with NFACTOR's settling substeps first (their ghost updates on N ranks).
+    ::testing::Values(Scheme{"garg_2012_nfactor", {"DES_INTERP_SCHEME=GARG_2012", "DES_INTERP_ON=.T.", "NFACTOR=300"}},
                       Scheme{"square_dpvm", {"DES_INTERP_SCHEME=SQUARE_DPVM", "DES_INTERP_ON=.T.",
                                              "DES_INTERP_MEAN_FIELDS=.T.", "DES_INTERP_WIDTH=0.0008"}}),
     [](const ::testing::TestParamInfo<Scheme>& param) { return std::string(param.param.name); });
@@ -325,6 +326,19 @@ TEST(CfdDemMpi, RestartFromTwoRanksContinuesOnOne) {
   ASSERT_EQ(second.exit_code, 0) << second.output;
   expect_same(read_state(final_snapshot(reference)), read_state(final_snapshot(dir)), "restart 2 -> 1 ranks");
   expect_same_pressure_drop(reference, dir, "restart 2 -> 1 ranks");
+  fs::remove_all(dir);
+}
+
+// And the other way: a serial restart at 3 ms continued on 2 ranks.
+TEST(CfdDemMpi, RestartFromOneRankContinuesOnTwo) {
+  const fs::path& reference = serial_reference();
+  const fs::path dir = fresh_dir("restart_1_2");
+  const RunResult first = run_case(dir, 0, {"TSTOP=0.003"});
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const RunResult second = run_case(dir, 2, {"RUN_TYPE=RESTART_1"});
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  expect_same(read_state(final_snapshot(reference)), read_state(final_snapshot(dir)), "restart 1 -> 2 ranks");
+  expect_same_pressure_drop(reference, dir, "restart 1 -> 2 ranks");
   fs::remove_all(dir);
 }
 
