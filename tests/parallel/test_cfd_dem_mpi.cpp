@@ -281,7 +281,8 @@ INSTANTIATE_TEST_SUITE_P(
 // The interpolation schemes deposit through their stencils, across the rank boundary too: 2
 // ranks (slabs) against the serial run with the same scheme, 4 ms (final snapshot at 4 ms).
 // Measured: GARG_2012 3e-15 m, 5e-11 m/s; SQUARE_DPVM 2e-15 m, 9e-11 m/s (at 6 ms SQUARE_DPVM
-// is already at 4e-9 m and 2e-5 m/s, hence the shorter run).
+// is already at 4e-9 m and 2e-5 m/s, hence the shorter run); DES_EXPLICITLY_COUPLED 1e-15 m,
+// 2e-11 m/s.
 struct Scheme {
   const char* name;
   std::vector<std::string> overrides;
@@ -311,7 +312,9 @@ INSTANTIATE_TEST_SUITE_P(
     // garg_2012_nfactor: with NFACTOR's settling substeps first (their ghost updates on N ranks).
     ::testing::Values(Scheme{"garg_2012_nfactor", {"DES_INTERP_SCHEME=GARG_2012", "DES_INTERP_ON=.T.", "NFACTOR=300"}},
                       Scheme{"square_dpvm", {"DES_INTERP_SCHEME=SQUARE_DPVM", "DES_INTERP_ON=.T.",
-                                             "DES_INTERP_MEAN_FIELDS=.T.", "DES_INTERP_WIDTH=0.0008"}}),
+                                             "DES_INTERP_MEAN_FIELDS=.T.", "DES_INTERP_WIDTH=0.0008"}},
+                      // Explicit coupling: no re-binning sum in the substeps, the weights re-made locally.
+                      Scheme{"explicit", {"DES_EXPLICITLY_COUPLED=.T."}}),
     [](const ::testing::TestParamInfo<Scheme>& param) { return std::string(param.param.name); });
 
 // A restart written by 2 ranks at 3 ms (gas written by rank 0, the particles gathered there),
