@@ -261,9 +261,9 @@ class DemStep final : public StepStage {
   // rank order (parallel::ReplicatedGrid), so every rank's gas step gets the same inputs.
   void connect_parallel_coupling() {
     replicated_ = std::make_shared<parallel::ReplicatedGrid>(MPI_COMM_WORLD);
-    parallel::DemParallel* parallel = parallel_.get();
+    parallel::DemParallel* dem = parallel_.get();
     des::coupling::DepositionScope scope;
-    scope.owned_rows = [parallel] { return parallel->owned(); };
+    scope.owned_rows = [dem] { return dem->owned(); };
     scope.sum_over_ranks = [grid = replicated_](std::span<double> values) { grid->sum(values); };
     link_->set_deposition_scope(std::move(scope));
   }
