@@ -317,7 +317,7 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after
         update->apply_and_clear(b0, b1);
       else
         update->apply(b0, b1);
-      block_ok_ = inside_and_finite(b0, b1, dt) && block_ok_;
+      block_ok_ = inside_and_finite(b0, std::min(b1, std::max(b0, checked_rows_)), dt) && block_ok_;
       if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b0, b1);
     }
   }
@@ -497,7 +497,8 @@ bool DemSolver::inside_and_finite(std::size_t begin, std::size_t end, double h) 
 }
 
 bool DemSolver::check_particles(double time, double h) {
-  const std::size_t n = particles_.size();
+  const std::size_t rows = particles_.size();
+  const std::size_t n = std::min(rows, checked_rows_);  // set_checked_rows: the rows beyond are copies
   if (inside_and_finite(0, n, h)) return true;  // the usual case, without the per-particle branches
   View p(particles_);
   std::size_t escaped = 0, outflowed = 0;
@@ -535,7 +536,7 @@ bool DemSolver::check_particles(double time, double h) {
       }
       continue;
     }
-    if (escaped + outflowed == 0) escape_flags_.assign(n, 0);  // only when something left: that is rare
+    if (escaped + outflowed == 0) escape_flags_.assign(rows, 0);  // only when something left: that is rare
     escape_flags_[i] = 1;
     // Through an outlet it is an outflow (MFIX des/mass_outflow_dem.f deletes it), not a problem.
     std::size_t k = 0;

@@ -86,6 +86,10 @@ class DemSolver {
   const Domain& domain() const { return domain_; }
   const DemSettings& settings() const { return settings_; }
   void limit_substep_move(double radii) { settings_.substep_move_limit = radii; }
+  // Only the rows [0, rows) are checked for escapes, outflows and non-finite values (default:
+  // all). The parallel DEM keeps copies of foreign particles after its own rows; their owners
+  // check them, and a copy is never removed here (its integration is thrown away).
+  void set_checked_rows(std::size_t rows) { checked_rows_ = rows; }
   const DemStats& stats() const { return stats_; }
   DemStats& stats() { return stats_; }
   double kinetic_energy() const;  // translational + rotational, J
@@ -154,6 +158,7 @@ class DemSolver {
   std::array<std::vector<std::uint32_t>, 3> wall_candidates_;  // per axis, see wall_candidates()
   bool block_ok_ = true;           // fused sweep: every particle integrated so far is inside and finite
   bool forces_zero_ = false;       // every force and torque accumulator is zero (see advance())
+  std::size_t checked_rows_ = static_cast<std::size_t>(-1);  // set_checked_rows
   bool block_displaced_ = false;   // fused sweep: one of them moved beyond skin/2 since the last build
   std::vector<std::uint8_t> escape_flags_;
   std::vector<std::string> warnings_;

@@ -221,6 +221,7 @@ void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
   ghosts_ = std::make_unique<GhostParticles>(comm_, map_, grid_, store, distance_);
   setup_exchange();
   solver.neighbors().set_paired_rows(ghosts_->owned());  // no ghost-ghost pairs
+  solver.set_checked_rows(ghosts_->owned());             // the ghosts' owners remove them
   solver.neighbors().build(store, solver.domain().search_box());
   const std::size_t owned = ghosts_->owned();
   const double *x = store.real(des::Real::X), *y = store.real(des::Real::Y), *z = store.real(des::Real::Z);
@@ -231,10 +232,11 @@ void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
 }
 
 std::vector<PairHistory> DemParallel::local_history(des::DemSolver& solver, bool owned_only,
-                                                    std::vector<std::array<std::size_t, 2>>* pair_rows) const {
+                                                    std::vector<std::array<std::size_t, 2>>* pair_rows,
+                                                    std::optional<std::size_t> own_rows) const {
   des::NeighborList& list = solver.neighbors();
   const des::ParticleStore& store = solver.particles();
-  const std::size_t owned = ghosts_ ? ghosts_->owned() : store.size();
+  const std::size_t owned = own_rows ? *own_rows : ghosts_ ? ghosts_->owned() : store.size();
   const auto offsets = list.offsets();
   const auto partners = list.partners();
   const double* spring = list.payload(solver.spring_payload());
@@ -293,14 +295,14 @@ void DemParallel::apply_history(des::NeighborList& list, const des::ParticleStor
     }
 }
 
-void DemParallel::rebuild(des::DemSolver& solver) {
+void DemParallel::rebuild(des::DemSolver& solver, std::size_t owned) {
   des::ParticleStore& store = solver.particles();
-  const std::size_t owned = ghosts_->owned();
   // The history of every pair with an owned particle goes to the new owner of that particle.
+  // (After a removal the solver has rebuilt its list over the remaining rows: rows and list agree.)
   const std::vector<int> owners = particle_owners(map_, grid_, store, owned);
   std::vector<std::vector<double>> outgoing(static_cast<std::size_t>(size_));
   std::vector<std::array<std::size_t, 2>> rows;
-  const std::vector<PairHistory> history = local_history(solver, true, &rows);
+  const std::vector<PairHistory> history = local_history(solver, true, &rows, owned);
   for (std::size_t k = 0; k < history.size(); ++k) {
     const auto [i, j] = rows[k];
     const int to_i = i < owned ? owners[i] : -1;
@@ -309,7 +311,10 @@ void DemParallel::rebuild(des::DemSolver& solver) {
     if (to_j >= 0 && to_j != to_i) pack(history[k], outgoing[static_cast<std::size_t>(to_j)]);
   }
   const std::vector<PairHistory> incoming = unpack(alltoallv(comm_, outgoing));
-  ghosts_->drop(store);
+  if (owned == ghosts_->owned())
+    ghosts_->drop(store);
+  else
+    store.resize(owned);  // particles were removed from the own rows: drop the ghosts after them
   const MigrationCounts moved = migrate_particles(comm_, map_, grid_, store);
   migrated_ += static_cast<long>(moved.sent);
   build_ghosts_and_list(solver);
@@ -318,7 +323,7 @@ void DemParallel::rebuild(des::DemSolver& solver) {
 }
 
 namespace {
-constexpr int kMismatch = 1, kDisplaced = 2, kFailed = 4;  // exchange() flag bits
+constexpr int kMismatch = 1, kDisplaced = 2, kFailed = 4, kRemoved = 8;  // exchange() flag bits
 }  // namespace
 
 void DemParallel::add_refresh_column(std::size_t column) {
@@ -335,7 +340,7 @@ void DemParallel::cover_range(des::DemSolver& solver, double gap) {
   const double wanted = (cutoff_ - skin_) + gap + skin_;
   if (!(wanted > distance_)) return;
   distance_ = wanted;
-  if (ghosts_) rebuild(solver);  // collective
+  if (ghosts_) rebuild(solver, ghosts_->owned());  // collective
 }
 
 void DemParallel::setup_exchange() {
@@ -390,8 +395,19 @@ int DemParallel::exchange(const des::ParticleStore* store, int flags) {
 
 bool DemParallel::after_substep(des::DemSolver& solver) {
   des::ParticleStore& store = solver.particles();
-  const std::size_t owned = ghosts_->owned();
-  int flags = store.size() != owned + ghosts_->ghosts() ? kMismatch : 0;
+  std::size_t owned = ghosts_->owned();
+  int flags = 0;
+  // Particles that left through an outlet or escaped were removed from the own rows only (the
+  // solver checks no ghost row, set_checked_rows): the ghosts still follow the remaining ones.
+  // Every rank then rebuilds, which drops the removed particles' ghost copies elsewhere.
+  if (store.size() != owned + ghosts_->ghosts()) {
+    if (store.size() < ghosts_->ghosts() || store.size() > owned + ghosts_->ghosts()) {
+      flags = kMismatch;
+    } else {
+      flags = kRemoved;
+      owned = store.size() - ghosts_->ghosts();
+    }
+  }
   if (!flags) {
     const double limit = 0.25 * skin_ * skin_;  // NeighborList's rule: moved more than skin / 2
     const double *x = store.real(des::Real::X), *y = store.real(des::Real::Y), *z = store.real(des::Real::Z);
@@ -402,19 +418,19 @@ bool DemParallel::after_substep(des::DemSolver& solver) {
     }
     if (beyond != 0.0) flags = kDisplaced;
   }
-  const int all = exchange((flags & kMismatch) == 0 ? &store : nullptr, flags);
+  // With rows removed here the sent rows are stale: the flag only (everybody rebuilds).
+  const int all = exchange(flags == 0 || flags == kDisplaced ? &store : nullptr, flags);
   if (all & kFailed) {  // a peer's solver failed in this substep (its agree() met this call)
     collective_failure_ = true;
     return false;
   }
   if (all & kMismatch) {
     collective_failure_ = true;
-    failure_ = "particles left the domain (an escape or an outlet) in a parallel run: removing particles is not "
-               "parallel yet; run this case on 1 rank";
+    failure_ = "parallel DEM: a rank's particle rows no longer match its ghost layout (rows added by a hook?)";
     return false;
   }
-  if (all & kDisplaced) {
-    rebuild(solver);
+  if (all & (kDisplaced | kRemoved)) {
+    rebuild(solver, owned);
     return true;
   }
   // The ghost rows follow the owned ones, grouped by source rank in rank order (GhostParticles).
@@ -460,7 +476,7 @@ std::string DemParallel::rebalance_if_due(des::DemSolver& solver, double step_st
   if (!policy_->decide(time, before)) return std::string(at) + format_load(before) + " (kept)";
   const std::vector<std::int64_t> counts = global_cell_counts(comm_, grid_, solver.particles(), owned);
   map_ = metis_map(comm_, map_.cells(), particle_weights(counts), {});
-  rebuild(solver);  // routes the contact history to the new owners and migrates
+  rebuild(solver, owned);  // routes the contact history to the new owners and migrates
   ++rebalances_;
   const LoadReport after = gather_load(comm_, static_cast<std::int64_t>(ghosts_->owned()));
   char moved[80];
@@ -483,7 +499,7 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
   const double *vx = p.real(des::Real::VX), *vy = p.real(des::Real::VY), *vz = p.real(des::Real::VZ);
   const double *wx = p.real(des::Real::WX), *wy = p.real(des::Real::WY), *wz = p.real(des::Real::WZ);
   const double *m = p.real(des::Real::Mass), *inv_i = p.real(des::Real::InverseInertia);
-  double local[4] = {static_cast<double>(owned), 0.0, 0.0, 0.0};
+  double local[6] = {static_cast<double>(owned), 0.0, 0.0, 0.0, 0.0, 0.0};
   for (std::size_t i = 0; i < owned; ++i) {
     local[1] += m[i];
     local[2] += 0.5 * m[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
@@ -512,8 +528,11 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
     for (std::size_t i = 0; i < owned; ++i) contacts += st[i] != 0.0 ? 1.0 : 0.0;
   }
   local[3] = contacts;
-  double sums[4] = {0, 0, 0, 0};
-  mpi_check(MPI_Allreduce(local, sums, 4, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+  // Only own rows are removed (set_checked_rows): each removal is counted once, by its owner.
+  local[4] = static_cast<double>(solver.stats().escapes);
+  local[5] = static_cast<double>(solver.stats().outflows);
+  double sums[6] = {0, 0, 0, 0, 0, 0};
+  mpi_check(MPI_Allreduce(local, sums, 6, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
   double max_local = solver.stats().max_overlap_ratio, max_global = 0.0;
   mpi_check(MPI_Allreduce(&max_local, &max_global, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
   DemTotals t;
@@ -522,6 +541,8 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
   t.kinetic_energy = sums[2];
   t.contacts = sums[3];
   t.max_overlap_ratio = max_global;
+  t.escapes = sums[4];
+  t.outflows = sums[5];
   return t;
 }
 

@@ -59,6 +59,8 @@ struct DemTotals {
   double kinetic_energy = 0.0;  // J, translational + rotational
   double contacts = 0.0;        // pair (each once) + wall contacts of the last substep
   double max_overlap_ratio = 0.0;
+  double escapes = 0.0;         // particles that left the domain since the start, summed
+  double outflows = 0.0;        // particles that left through outlets since the start, summed
 };
 
 class DemParallel {
@@ -128,11 +130,15 @@ class DemParallel {
   std::size_t owned() const { return ghosts_ ? ghosts_->owned() : 0; }
 
  private:
-  void rebuild(des::DemSolver& solver);
+  // owned: this rank's own rows now (fewer than ghosts_->owned() after particles left through an
+  // outlet or escaped in the substep; the ghost rows still follow them).
+  void rebuild(des::DemSolver& solver, std::size_t owned);
   void build_ghosts_and_list(des::DemSolver& solver);
   // pair_rows (optional): the store rows (i, j) of each returned pair, for routing it to their owners.
+  // owned: the own rows (default: ghosts_->owned()).
   std::vector<PairHistory> local_history(des::DemSolver& solver, bool owned_only,
-                                         std::vector<std::array<std::size_t, 2>>* pair_rows = nullptr) const;
+                                         std::vector<std::array<std::size_t, 2>>* pair_rows = nullptr,
+                                         std::optional<std::size_t> owned = std::nullopt) const;
   // The per-substep message: to every rank, one flag word followed by the refreshed columns of
   // the rows it holds as ghosts (counts fixed between rebuilds). One MPI_Alltoallv carries both
   // the ghost update and the all-ranks agreement (store null: the flag only, the values stale).

@@ -305,10 +305,6 @@ class DemStep final : public StepStage {
                     "update); use EULER or ADAMS_BASHFORTH, or run on 1 rank");
       return false;
     }
-    if (!solver_->domain().outlets.empty()) {
-      tfx_fail(ctx, "particle outlets (PO/MO BCs) are not parallel yet: run this case on 1 rank");
-      return false;
-    }
     try {
       parallel_ = std::make_unique<parallel::DemParallel>(MPI_COMM_WORLD, deck_, input_file_.string(), *solver_);
       // Module columns that partners read (e.g. "charge") travel with every ghost refresh.
@@ -497,8 +493,8 @@ class DemStep final : public StepStage {
     monitor_->set("kinetic_energy", totals.kinetic_energy);
     monitor_->set("max_overlap_over_diameter", 0.5 * totals.max_overlap_ratio);
     monitor_->set("contacts", totals.contacts);
-    monitor_->set("escapes", 0.0);
-    monitor_->set("outflows", 0.0);
+    monitor_->set("escapes", totals.escapes);
+    monitor_->set("outflows", totals.outflows);
     // The modules publish global sums and maxima (tfx_allreduce_*): rank 0's values.
     if (ctx_)
       for (const auto& [column, value] : ctx_->monitor_values) monitor_->set(column, value);

@@ -53,7 +53,7 @@ target_compile_definitions(test_dem_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:trib
                                                 TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_dem_mpi tribofix)
-foreach(group Pour Monitor Restart Snapshots LoadBalance Unsupported)
+foreach(group Pour Monitor Restart Snapshots LoadBalance Outlet Unsupported)
   if(group STREQUAL "Pour")
     set(_filter "Layouts/DemMpiPour.*")
   else()

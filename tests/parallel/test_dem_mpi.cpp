@@ -328,18 +328,40 @@ TEST(DemMpi, LoadBalanceRepartitionsAndKeepsTheTrajectories) {
   fs::remove_all(dir);
 }
 
-// Cases the parallel path does not support stop before work at 2 ranks: exit 1, a message.
-TEST(DemMpi, UnsupportedCasesStopCleanly) {
-  {
-    const fs::path dir = fresh_dir("refuse_gas", fs::path(TRIBOFIX_SOURCE_DIR) / "tutorials/sippola_column/mfix.dat");
-    const RunResult r = run_case(dir, 2, {});
-    EXPECT_EQ(r.exit_code, 1) << r.output;  // 124 would be the timeout: a hang
-    EXPECT_NE(r.output.find("cannot run on 2 MPI ranks"), std::string::npos) << r.output;
-    // CFD-DEM runs on several ranks (test_cfd_dem_mpi); the tutorial's modules stop it.
-    EXPECT_NE(r.output.find("are not parallel yet"), std::string::npos) << r.output;
-    EXPECT_FALSE(fs::exists(dir / "SIPPOLA_COLUMN.LOG") && slurp(dir / "SIPPOLA_COLUMN.LOG").find("t = ") != std::string::npos);
+// Particles leaving through an outlet (a PO hole in the floor): each owner removes its own (the
+// ghosts are never checked), every rank rebuilds, and the run drains as the serial run does:
+// the same particles remain, and the monitor's outflow count is the serial run's.
+TEST(DemMpi, OutletDrainsAsTheSerialRun) {
+  const std::vector<std::string> outlet = {"BC_TYPE(1)=PO",  "BC_X_W(1)=0.006", "BC_X_E(1)=0.014", "BC_Y_S(1)=0.0",
+                                           "BC_Y_N(1)=0.0",  "BC_Z_B(1)=0.006", "BC_Z_T(1)=0.014"};
+  const fs::path serial = fresh_dir("outlet_serial");
+  ASSERT_EQ(run_case(serial, 0, outlet).exit_code, 0);
+  const auto last_outflows = [](const fs::path& dir) {
+    std::istringstream rows(slurp(dir / "POUR_monitor.csv"));
+    std::string line, last;
+    while (std::getline(rows, line))
+      if (!line.empty()) last = line;
+    return std::stod(last.substr(last.rfind(',') + 1));  // outflows: the last column
+  };
+  const double drained = last_outflows(serial);
+  EXPECT_GT(drained, 100.0);  // the hole drains a good part of the 2750
+  const Particles reference = read_snapshot(final_snapshot(serial));
+  for (const Layout& layout : {Layout{"outlet_np2_slabs", 2, {"JMAX=5"}},
+                               Layout{"outlet_np4_blocks", 4, {"NODESI=2", "NODESJ=1", "NODESK=2"}}}) {
+    std::vector<std::string> args = outlet;
+    args.insert(args.end(), layout.overrides.begin(), layout.overrides.end());
+    const fs::path dir = fresh_dir(layout.name);
+    const RunResult r = run_case(dir, layout.ranks, args);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(last_outflows(dir), drained) << layout.name;
+    expect_same(reference, read_snapshot(final_snapshot(dir)), layout.name);
     fs::remove_all(dir);
   }
+  fs::remove_all(serial);
+}
+
+// Cases the parallel path does not support stop before work at 2 ranks: exit 1, a message.
+TEST(DemMpi, UnsupportedCasesStopCleanly) {
   {
     const fs::path dir = fresh_dir("refuse_verlet");
     const RunResult r = run_case(dir, 2, {"DES_INTG_METHOD=VELOCITY_VERLET"});
