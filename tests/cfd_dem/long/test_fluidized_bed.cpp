@@ -5,16 +5,21 @@
 // seeded as a loose random cloud (CUBIC lattice, gap 0.3 d, IC_DES_RAND 1) fall through still air
 // onto the distributor and settle (RUN_TYPE 'NEW', no inflow); every velocity then continues from
 // that settled bed (RUN_TYPE 'RESTART_1' with the new inflow BC, each from the same restart file).
+// The bed settles without friction (MEW = MEW_W = 0 until it has landed, then 0.3 to bring it to
+// rest and for the gas sweep, as MFIX users settle dense beds): a dense random packing, eps 0.39,
+// close to the voidage the Wen-Yu correlation implies for spheres (its viscous term
+// 1650 = 150 (1 - eps)/eps^3, i.e. (1 - eps)/eps^3 = 11: eps_mf = 0.383). Settled with friction
+// 0.3 (0.1) the bed has eps 0.418 (0.399) and u_mf is 1.67x (1.36x) 0.024 m/s, each within 7 % of
+// the drag law's own u_mf at that voidage (docs/gas_gaps_report.md, "u_mf").
 // Column 5.5 x 5.5 mm (19.9 d) with walls, bed 14 500 particles (~32 d high), cells 1.1 mm (4.0 d),
 // GARG_2012 interpolation and deposition (DES_INTERP_ON, MFIX forces DES_INTERP_MEAN_FIELDS),
 // DES_EXPLICITLY_COUPLED (the drag computed once per fluid step), Wen-Yu drag, LSD contacts
-// (KN 50 N/m, e 0.9, friction 0.3: the values of the other cases).
+// (KN 50 N/m, e 0.9, friction 0.3 in the sweep: the values of the other cases).
 //
 // Measured: the bed's voidage from the exact sphere volumes (the whole cross-section, the floor up
 // to 2 d below the rough top); the packed-branch pressure drop at four velocities below u_mf and
 // u_mf where the line through them (through the origin) meets the bed weight per area; the
-// pressure drop at one velocity above u_mf. About 5 min: label "long". The numbers and why u_mf is
-// not within 20 % of physics.md §7's 0.024 m/s: docs/gas_gaps_report.md, section "u_mf".
+// pressure drop at one velocity above u_mf. 4-7 min: label "long".
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -38,10 +43,14 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kD = 276e-6, kRhoP = 960.0, kRhoG = 1.204, kMu = 1.81e-5, kG = 9.81;
 constexpr double kWidth = 0.0055;   // m, 19.9 d; 5 cells of 1.1 mm
 constexpr double kHeight = 0.0264;  // m, 24 cells of 1.1 mm: room for the poured cloud (up to 25 mm)
-constexpr double kSettle = 0.08;    // s: the cloud has landed by 0.065 s, kinetic energy 1e-9 J at 0.075 s
-constexpr double kFriction = 0.3;   // MEW = MEW_W, in the settling and in the gas sweep
+// s: without friction until kLanded (the cloud has landed by 0.065 s), then with friction 0.3 and
+// still no inflow until kSettle, which brings the particles still bouncing on top to rest.
+constexpr double kLanded = 0.07, kSettle = 0.08;
+constexpr double kFriction = 0.3;   // MEW = MEW_W in the gas sweep (the value of the other cases)
+// MEW = MEW_W while the bed settles: 0, so that it packs densely (see the header).
+constexpr double kSettleFriction = 0.0;
 
-std::string deck(double velocity, double tstop, bool restart) {
+std::string deck(double velocity, double tstop, bool restart, double friction) {
   std::ostringstream s;
   s.precision(10);
   const double w = kWidth, h = kHeight, u = velocity;
@@ -69,7 +78,7 @@ std::string deck(double velocity, double tstop, bool restart) {
     << "BC_TYPE(2) = 'PO'  BC_P_G(2) = 101325.0\n"
     << "MMAX = 1  SOLIDS_MODEL(1) = 'DEM'  D_P0(1) = 276.0E-6  RO_S0(1) = 960.0\n"
     << "DES_COLL_MODEL = 'LSD'  KN = 50.0  KN_W = 50.0  DES_EN_INPUT(1) = 0.9  DES_EN_WALL_INPUT(1) = 0.9\n"
-    << "MEW = " << kFriction << "  MEW_W = " << kFriction << "\n"
+    << "MEW = " << friction << "  MEW_W = " << friction << "\n"
     << "DRAG_TYPE = 'WEN_YU'\n"
     << "DES_INTERP_ON = .T.  DES_INTERP_MEAN_FIELDS = .T.  DES_INTERP_SCHEME = 'GARG_2012'\n"
     << "DES_EXPLICITLY_COUPLED = .T.\n";
@@ -162,7 +171,7 @@ struct Point {
 Point run_velocity(const std::filesystem::path& settled, double u, double duration, double average) {
   const TempDir dir("umf_" + std::to_string(static_cast<int>(std::lround(u * 1e4))));
   std::filesystem::copy_file(settled / "BED_RES.h5", dir.path() / "BED_RES.h5");
-  dir.write("mfix.dat", deck(u, kSettle + duration, true));
+  dir.write("mfix.dat", deck(u, kSettle + duration, true, kFriction));
   const auto r = run_tribofix(dir.path(), {"-l", "WARNING"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   Point p;
@@ -176,20 +185,27 @@ Point run_velocity(const std::filesystem::path& settled, double u, double durati
 
 TEST(FluidizedBed, MinimumFluidizationVelocityAndPressureDropAboveIt) {
   const TempDir settle("umf_settle");
-  settle.write("mfix.dat", deck(0.0, kSettle, false));
-  const auto r = run_tribofix(settle.path(), {"-l", "WARNING"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  settle.write("mfix.dat", deck(0.0, kLanded, false, kSettleFriction));
+  const auto poured = run_tribofix(settle.path(), {"-l", "WARNING"});
+  ASSERT_EQ(poured.exit_code, 0) << poured.err;
+  settle.write("mfix.dat", deck(0.0, kSettle, true, kFriction));
+  const auto rest = run_tribofix(settle.path(), {"-l", "WARNING"});
+  ASSERT_EQ(rest.exit_code, 0) << rest.err;
+  const auto monitor = read_csv(tribofix::testing::read_file(settle.path() / "BED_monitor.csv"));
+  const double kinetic = std::stod(monitor.back()[2]);
+  // J: v_rms 1.6 cm/s, 3 % of the landing speed (0.5 m/s); measured 7e-9 J, 3e-6 J while it falls
+  EXPECT_LT(kinetic, 2e-8) << "the bed is not at rest";
   const Packing bed = packing_of(settle.path() / "BED_RES.h5");
   ASSERT_EQ(bed.particles, 14500);
   const double mass = kRhoP * kPi / 6.0 * kD * kD * kD;
   const double weight = static_cast<double>(bed.particles) * mass * kG / (kWidth * kWidth);  // Pa
-  std::printf("settled bed: %ld particles, surface %.2f mm (%.1f d), voidage %.4f (floor to 2 d below the top); "
-              "bed weight per area %.3f Pa\n",
-              bed.particles, bed.top * 1e3, bed.top / kD, bed.voidage, weight);
+  std::printf("settled bed: %ld particles, kinetic energy %.2e J, surface %.2f mm (%.1f d), voidage %.4f (floor to "
+              "2 d below the top); bed weight per area %.3f Pa\n",
+              bed.particles, kinetic, bed.top * 1e3, bed.top / kD, bed.voidage, weight);
 
   // The packed branch: four velocities well below u_mf (4 ms each; the gas settles in ~2 ms).
   std::vector<Point> packed;
-  for (const double u : {0.006, 0.012, 0.018, 0.024}) {
+  for (const double u : {0.005, 0.010, 0.015, 0.020}) {
     packed.push_back(run_velocity(settle.path(), u, 0.004, 0.002));
     std::printf("U = %.3f m/s: bed pressure drop %.3f Pa = %.3f of the weight per area\n", u, packed.back().bed_dp,
                 packed.back().bed_dp / weight);
@@ -207,16 +223,32 @@ TEST(FluidizedBed, MinimumFluidizationVelocityAndPressureDropAboveIt) {
               "%.4f m/s at the bed's voidage %.4f (%.4f m/s with its inertial term)\n",
               u_mf, u_mf / 0.024, u_mf / u_law, u_law, bed.voidage, drag_law_u_mf_with_inertia(bed.voidage));
 
-  // Above u_mf (about 2 u_mf): the gas carries the bed, the pressure drop is its weight per area.
-  const Point fluid = run_velocity(settle.path(), 0.08, 0.05, 0.025);
+  // Above u_mf (0.08 m/s, 3 u_mf). In this 20 d column the bed slugs: the first slug lifts the bed as
+  // a plug (the pressure drop overshoots to 2.2x the weight, then stays 5-6 % below it for ~0.03 s
+  // while the plug falls back); after that it swings +-8 % about the weight with a period of
+  // ~0.012 s. So 0.08 s, the mean over the last 0.04 s (three swings): 0.967 of the weight here,
+  // 0.993 for the bed settled with friction (u_mf 0.040 m/s, so 2 u_mf).
+  const Point fluid = run_velocity(settle.path(), 0.08, 0.08, 0.04);
   std::printf("U = %.3f m/s: bed pressure drop %.3f Pa = %.4f of the weight per area\n", fluid.velocity, fluid.bed_dp,
               fluid.bed_dp / weight);
   EXPECT_GT(fluid.velocity, 1.5 * u_mf);
-  EXPECT_NEAR(fluid.bed_dp / weight, 1.0, 0.05);
+  EXPECT_NEAR(fluid.bed_dp / weight, 1.0, 0.05);  // issue 4
   EXPECT_EQ(fluid.particles, bed.particles);
 
-  // TODO(assertions on u_mf): decided from the runs, see docs/gas_gaps_report.md.
-  EXPECT_NEAR(u_mf / u_law, 1.0, 0.15);
+  // u_mf. Issue 4: within 20 % of the Wen-Yu correlation's 0.024 m/s (physics.md §7), met by this
+  // dense bed. What the solver itself must get right is the drag law's own u_mf at the bed's
+  // actual voidage: within 10 % (looser beds: docs/gas_gaps_report.md, "u_mf"). The voidage must be
+  // that of a random packing of spheres, between random close packing (0.36) and the loosest
+  // stable random packing (0.45), which bounds u_mf by the drag law at those voidages.
+  EXPECT_GE(u_mf, 0.8 * 0.024);
+  EXPECT_LE(u_mf, 1.2 * 0.024);
+  EXPECT_NEAR(u_mf / u_law, 1.0, 0.10);
+  EXPECT_GE(bed.voidage, 0.36);
+  EXPECT_LE(bed.voidage, 0.45);
+  EXPECT_GE(u_mf, drag_law_u_mf(0.36));
+  EXPECT_LE(u_mf, drag_law_u_mf(0.45));
+  for (const Point& p : packed)  // the packed branch is a line through the origin (Re_p < 0.4)
+    EXPECT_NEAR(p.bed_dp / p.velocity / (sud / su2), 1.0, 0.08) << "U = " << p.velocity;
 }
 
 }  // namespace
