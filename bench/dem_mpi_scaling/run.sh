@@ -4,13 +4,13 @@
 # bench/results/dem_mpi_scaling.{json,md} with the cost per substep, speed-ups, efficiencies,
 # whole-run times and the particles-per-rank imbalance (max/mean) logged at every restart write.
 #
-#   bench/dem_mpi_scaling/run.sh [TRIBOFIX_EXE]   (default: build-dem-mpi/tribofix of this tree)
+#   bench/dem_mpi_scaling/run.sh [TRIBOFIX_EXE]   (default: build/tribofix of this tree)
 #
 # Needs 2 free cores for a meaningful number: the load average at the start is recorded.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-exe="${1:-$root/build-dem-mpi/tribofix}"
+exe="$(realpath "${1:-$root/build/tribofix}")"
 mpirun="${MPIRUN:-mpirun}"
 work="$(mktemp -d /tmp/tribofix_dem_mpi_scaling.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
@@ -34,15 +34,15 @@ run() {  # run NAME RANKS [overrides...]
   echo "$name: $(echo "$end - $start" | bc) s"
 }
 
-# Per layout: two short runs without restarts (TSTOP = 0.2 ms and 2 ms; their difference is the
+# Per layout: two short runs without restarts (TSTOP = 2 ms and 10 ms; their difference is the
 # cost of the substeps alone, without seeding, start-up and output), then the full case with a
 # restart every 0.5 ms (the imbalance is logged at each restart write).
 for spec in "serial 0" "np2_nodesj 2 NODESJ=2" "np2_metis 2 DOMAIN_DECOMPOSITION=METIS"; do
   set -- $spec
   name=$1 ranks=$2
   shift 2
-  run "${name}_short" "$ranks" "$@" TSTOP=2.0E-4 RES_DT=1
-  run "${name}_long" "$ranks" "$@" TSTOP=2.0E-3 RES_DT=1
+  run "${name}_short" "$ranks" "$@" TSTOP=2.0E-3 RES_DT=1
+  run "${name}_long" "$ranks" "$@" TSTOP=1.0E-2 RES_DT=1
   run "$name" "$ranks" "$@"
 done
 
@@ -59,7 +59,7 @@ def imbalance(name):
     return [{"min": int(a), "max": int(b), "mean": float(c), "imbalance": float(d)} for a, b, c, d in rows]
 n, dtsolid = particles("serial")
 substeps = lambda tstop: round(tstop / dtsolid + 0.5)
-steps = substeps(2.0e-3) - substeps(2.0e-4)
+steps = substeps(1.0e-2) - substeps(2.0e-3)
 per_substep = {name: (float(times[name + "_long"]) - float(times[name + "_short"])) / steps
                for name in ("serial", "np2_nodesj", "np2_metis")}
 serial, serial_step = float(times["serial"]), per_substep["serial"]
@@ -73,8 +73,8 @@ for name, ranks in (("serial", 1), ("np2_nodesj", 2), ("np2_metis", 2)):
                            "imbalance_at_restart_writes": imbalance(name) if ranks > 1 else []})
 (out / "dem_mpi_scaling.json").write_text(json.dumps(result, indent=2) + "\n")
 lines = ["# Parallel DEM strong scaling (bench/dem_mpi_scaling/run.sh)", "",
-         f"{n} particles, DTSOLID = {dtsolid:.4E} s. Substep cost: the wall-time difference of runs to 2 ms and to "
-         f"0.2 ms without restarts, over the {steps} substeps between. Whole run: to 2 ms with a restart every 0.5 ms "
+         f"{n} particles, DTSOLID = {dtsolid:.4E} s. Substep cost: the wall-time difference of runs to 10 ms and to "
+         f"2 ms without restarts, over the {steps} substeps between. Whole run: to 2 ms with a restart every 0.5 ms "
          f"(seeding, start-up, gathers on rank 0 included). Load average at the start: {load} on 2 cores "
          "(shared machine: MPI waits for a descheduled peer).", "",
          "| run | ranks | ms per substep | speed-up (substeps) | efficiency | whole run s | speed-up (whole run) | imbalance max/mean at the restart writes |",
