@@ -25,9 +25,17 @@
 #include <string>
 #include <vector>
 
+#include "run_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+namespace runs = tribofix::testing::runs;
+using runs::quote;
+using runs::read_dataset;
+using runs::run_case;
+using runs::RunResult;
+using runs::slurp;
 
 const fs::path kCase = fs::path(TRIBOFIX_SOURCE_DIR) / "tests/parallel/cases/fluid_bed/mfix.dat";
 // Measured at TSTOP = 6 ms (2 ranks, slabs): max |dx| 1.1e-12 m, max |dv| 1.0e-8 m/s, P_G 5e-10
@@ -40,60 +48,9 @@ constexpr double kVelocityTolerance = 1e-5;   // m/s (mean |v| about 8e-3 m/s)
 constexpr double kPressureTolerance = 1e-6;   // Pa, P_G of every cell
 constexpr double kPressureDropTolerance = 1e-8;  // relative, every row of the gas monitor
 
-std::string quote(const std::string& text) {
-  std::string q = "'";
-  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh_dir(const std::string& name) { return runs::fresh_dir("cfd_dem_mpi", name, kCase); }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
-
-// ranks = 0: the plain executable; else mpirun -np ranks. A 240 s timeout turns a hang into 124.
-RunResult run_case(const fs::path& dir, int ranks, const std::vector<std::string>& args) {
-  std::string command = "cd " + quote(dir.string()) + " && timeout 240 ";
-  if (ranks > 0)
-    command += quote(TRIBOFIX_MPIEXEC) + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
-  command += quote(TRIBOFIX_EXE) + " -f mfix.dat";
-  for (const std::string& a : args) command += " " + quote(a);
-  command += " > run_output.txt 2>&1 < /dev/null";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.output = slurp(dir / "run_output.txt");
-  return r;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tribofix_cfd_dem_mpi_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::copy_file(kCase, dir / "mfix.dat");
-  return dir;
-}
-
-template <class T>
-std::vector<T> read_dataset(hid_t file, const char* name, hid_t type) {
-  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) return {};
-  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
-  if (set < 0) return {};
-  const hid_t space = H5Dget_space(set);
-  const auto count = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
-  std::vector<T> values(count);
-  H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
-  H5Sclose(space);
-  H5Dclose(set);
-  return values;
-}
 
 // The final snapshot: particles sorted by id, and the gas group's P_G.
 struct State {

@@ -25,9 +25,17 @@
 #include <utility>
 #include <vector>
 
+#include "run_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+namespace runs = tribofix::testing::runs;
+using runs::quote;
+using runs::read_dataset;
+using runs::run_case;
+using runs::RunResult;
+using runs::slurp;
 
 const fs::path kCase = fs::path(TRIBOFIX_SOURCE_DIR) / "tests/parallel/cases/charged_bed/mfix.dat";
 // Largest differences accepted against the serial run: positions (m), velocities (m/s), charges
@@ -51,59 +59,9 @@ constexpr double kTotalChargeTolerance = 1e-12;
 // DES_CHARGE_INIT(1), DES_CHARGE_INIT(2) of the case file, C.
 constexpr std::array<double, 2> kChargeInit{3.0e-11, -3.0e-11};
 
-std::string quote(const std::string& text) {
-  std::string q = "'";
-  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh_dir(const std::string& name) { return runs::fresh_dir("es_mpi", name, kCase); }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;
-};
-
-// ranks = 0: the plain executable; else mpirun -np ranks. A 240 s timeout turns a hang into 124.
-RunResult run_case(const fs::path& dir, int ranks, const std::vector<std::string>& args) {
-  std::string command = "cd " + quote(dir.string()) + " && timeout 240 ";
-  if (ranks > 0)
-    command += quote(TRIBOFIX_MPIEXEC) + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
-  command += quote(TRIBOFIX_EXE) + " -f mfix.dat";
-  for (const std::string& a : args) command += " " + quote(a);
-  command += " > run_output.txt 2>&1 < /dev/null";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.output = slurp(dir / "run_output.txt");
-  return r;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tribofix_es_mpi_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::copy_file(kCase, dir / "mfix.dat");
-  return dir;
-}
-
-template <class T>
-std::vector<T> read_dataset(hid_t file, const char* name, hid_t type) {
-  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
-  if (set < 0) return {};
-  const hid_t space = H5Dget_space(set);
-  const auto count = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
-  std::vector<T> values(count);
-  H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
-  H5Sclose(space);
-  H5Dclose(set);
-  return values;
-}
 
 // The particles of the final snapshot (sorted by id) and the last monitor row's charges.
 struct State {
