@@ -465,6 +465,36 @@ std::string DemParallel::failure_text(const std::string& mine) {
   return root == 0 ? text : "rank " + std::to_string(root) + ": " + text;
 }
 
+std::vector<std::string> DemParallel::gather_lines(const std::vector<std::string>& mine) const {
+  std::string packed;  // the lines, each ended by '\n'
+  for (const std::string& line : mine) packed += line + '\n';
+  int length = static_cast<int>(packed.size());
+  std::vector<int> lengths(root() ? static_cast<std::size_t>(size_) : 0);
+  mpi_check(MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, comm_), "MPI_Gather");
+  std::vector<int> offsets(lengths.size(), 0);
+  int total = 0;
+  for (std::size_t r = 0; r < lengths.size(); ++r) {
+    offsets[r] = total;
+    total += lengths[r];
+  }
+  std::string all(static_cast<std::size_t>(total), '\0');
+  mpi_check(MPI_Gatherv(packed.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0,
+                        comm_),
+            "MPI_Gatherv");
+  std::vector<std::string> out;
+  for (std::size_t r = 0; r < lengths.size(); ++r) {
+    const std::string prefix = r == 0 ? "" : "rank " + std::to_string(r) + ": ";
+    std::size_t at = static_cast<std::size_t>(offsets[r]);
+    const std::size_t end = at + static_cast<std::size_t>(lengths[r]);
+    while (at < end) {
+      const std::size_t stop = all.find('\n', at);
+      out.push_back(prefix + all.substr(at, stop - at));
+      at = stop + 1;
+    }
+  }
+  return out;
+}
+
 std::string DemParallel::rebalance_if_due(des::DemSolver& solver, double step_start, double time) {
   if (!rebalance_interval_) return "";
   if (!policy_) policy_.emplace(imbalance_threshold_, rebalance_interval_, step_start);

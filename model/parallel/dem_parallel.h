@@ -91,6 +91,10 @@ class DemParallel {
   bool agree(bool ok);
   // Collective: the failure text of the lowest failing rank, on every rank.
   std::string failure_text(const std::string& mine);
+  // Collective: every rank's lines (the solver's warnings and notes of a fluid step) on rank 0,
+  // in rank order, another rank's prefixed "rank r: "; empty on the other ranks. Only rank 0
+  // logs, so without it an escape or an outflow on another rank would leave no line.
+  std::vector<std::string> gather_lines(const std::vector<std::string>& mine) const;
   bool collective_failure() const { return collective_failure_; }
   const std::string& failure() const { return failure_; }
 

@@ -431,8 +431,13 @@ class DemStep final : public StepStage {
     } else if (!ok) {
       if (!ctx->failed) tfx_fail(ctx, solver_->failure().c_str());
     }
-    for (const std::string& warning : solver_->take_warnings()) services_->log(1, warning);
-    for (const std::string& note : solver_->take_notes()) services_->log(2, note);
+    std::vector<std::string> warnings = solver_->take_warnings(), notes = solver_->take_notes();
+    if (parallel_) {  // collective: every rank's lines are logged by rank 0
+      warnings = parallel_->gather_lines(warnings);
+      notes = parallel_->gather_lines(notes);
+    }
+    for (const std::string& warning : warnings) services_->log(1, warning);
+    for (const std::string& note : notes) services_->log(2, note);
     ctx->particles = &solver_->particles();
   }
 

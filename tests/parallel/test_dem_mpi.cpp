@@ -301,8 +301,23 @@ TEST(DemMpi, OutletDrainsAsTheSerialRun) {
       if (!line.empty()) last = line;
     return std::stod(last.substr(last.rfind(',') + 1));  // outflows: the last column
   };
+  // The per-step outlet notes of every rank reach rank 0's log ("rank r: " for the others):
+  // their counts add up to the outflows.
+  const auto logged_outflows = [](const fs::path& dir) {
+    std::istringstream lines(slurp(dir / "POUR.LOG"));
+    std::string line;
+    double sum = 0.0;
+    while (std::getline(lines, line)) {
+      const std::size_t at = line.find(" particle(s) left through outlet");
+      if (at == std::string::npos) continue;
+      const std::size_t from = line.find_last_of(' ', at == 0 ? 0 : at - 1);
+      sum += std::stod(line.substr(from == std::string::npos ? 0 : from + 1, at));
+    }
+    return sum;
+  };
   const double drained = last_outflows(serial);
   EXPECT_GT(drained, 100.0);  // the hole drains a good part of the 2750
+  EXPECT_EQ(logged_outflows(serial), drained);
   const Particles reference = read_snapshot(final_snapshot(serial));
   for (const Layout& layout : {Layout{"outlet_np2_slabs", 2, {"JMAX=5"}},
                                Layout{"outlet_np4_blocks", 4, {"NODESI=2", "NODESJ=1", "NODESK=2"}}}) {
@@ -312,6 +327,11 @@ TEST(DemMpi, OutletDrainsAsTheSerialRun) {
     const RunResult r = run_case(dir, layout.ranks, args);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(last_outflows(dir), drained) << layout.name;
+    EXPECT_EQ(logged_outflows(dir), drained) << layout.name;
+    // 2 x 2 blocks around the hole's centre: every rank drains particles, rank 3's lines too.
+    if (layout.ranks == 4) {
+      EXPECT_NE(slurp(dir / "POUR.LOG").find("rank 3: "), std::string::npos) << layout.name;
+    }
     expect_same(reference, read_snapshot(final_snapshot(dir)), layout.name);
     fs::remove_all(dir);
   }
