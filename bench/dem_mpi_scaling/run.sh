@@ -16,23 +16,8 @@ work="$(mktemp -d /tmp/tribofix_dem_mpi_scaling.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 load="$(cut -d' ' -f1 /proc/loadavg)"
 
-run() {  # run NAME RANKS [overrides...]
-  local name=$1 ranks=$2
-  shift 2
-  mkdir -p "$work/$name"
-  cp "$here/mfix.dat" "$work/$name/"
-  local start end
-  start=$(date +%s.%N)
-  if [ "$ranks" = 0 ]; then
-    (cd "$work/$name" && "$exe" -f mfix.dat "$@" > output.txt 2>&1)
-  else
-    (cd "$work/$name" && "$mpirun" --allow-run-as-root --oversubscribe -np "$ranks" "$exe" -f mfix.dat "$@" \
-       > output.txt 2>&1)
-  fi
-  end=$(date +%s.%N)
-  echo "$name $(echo "$end - $start" | bc)" >> "$work/times.txt"
-  echo "$name: $(echo "$end - $start" | bc) s"
-}
+deck="$here/mfix.dat"
+source "$root/bench/timed_run.sh"
 
 # Per layout: two short runs without restarts (TSTOP = 2 ms and 10 ms; their difference is the
 # cost of the substeps alone, without seeding, start-up and output), then the full case with a
@@ -41,9 +26,9 @@ for spec in "serial 0" "np2_nodesj 2 NODESJ=2" "np2_metis 2 DOMAIN_DECOMPOSITION
   set -- $spec
   name=$1 ranks=$2
   shift 2
-  run "${name}_short" "$ranks" "$@" TSTOP=2.0E-3 RES_DT=1
-  run "${name}_long" "$ranks" "$@" TSTOP=1.0E-2 RES_DT=1
-  run "$name" "$ranks" "$@"
+  timed_run "${name}_short" "$ranks" "$@" TSTOP=2.0E-3 RES_DT=1
+  timed_run "${name}_long" "$ranks" "$@" TSTOP=1.0E-2 RES_DT=1
+  timed_run "$name" "$ranks" "$@"
 done
 
 /usr/bin/python3 - "$work" "$root/bench/results" "$load" <<'PY'

@@ -23,23 +23,7 @@ trap 'rm -rf "$work"' EXIT
 load="$(cut -d' ' -f1 /proc/loadavg)"
 deck="$root/tutorials/sippola_column/mfix.dat"
 
-run() {  # run NAME RANKS [overrides...]
-  local name=$1 ranks=$2
-  shift 2
-  mkdir -p "$work/$name"
-  cp "$deck" "$work/$name/mfix.dat"
-  local start end
-  start=$(date +%s.%N)
-  if [ "$ranks" = 0 ]; then
-    (cd "$work/$name" && "$exe" -f mfix.dat "$@" > output.txt 2>&1)
-  else
-    (cd "$work/$name" && "$mpirun" --allow-run-as-root --oversubscribe -np "$ranks" "$exe" -f mfix.dat "$@" \
-       > output.txt 2>&1)
-  fi
-  end=$(date +%s.%N)
-  echo "$name $(echo "$end - $start" | bc)" >> "$work/times.txt"
-  echo "$name: $(echo "$end - $start" | bc) s"
-}
+source "$root/bench/timed_run.sh"
 
 common=("IC_DES_NP(2,1)=35100" "RES_DT=1" "PART_SNAPSHOT_DT=1")
 IFS=, read -r -a model_list <<< "$models"
@@ -50,8 +34,8 @@ for model in "${model_list[@]}"; do
     set -- $spec
     name="${model}_$1" ranks=$2
     shift 2
-    run "${name}_short" "$ranks" "${common[@]}" "${es[@]}" "$@" "TSTOP=$short"
-    run "${name}_long" "$ranks" "${common[@]}" "${es[@]}" "$@" "TSTOP=$long"
+    timed_run "${name}_short" "$ranks" "${common[@]}" "${es[@]}" "$@" "TSTOP=$short"
+    timed_run "${name}_long" "$ranks" "${common[@]}" "${es[@]}" "$@" "TSTOP=$long"
   done
 done
 

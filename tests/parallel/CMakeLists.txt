@@ -43,67 +43,44 @@ foreach(ranks 1 4)
     LABELS mpi PROCESSORS ${ranks} RESOURCE_LOCK mpi TIMEOUT 120 FIXTURES_REQUIRED pio_np2_file)
 endforeach()
 
-# The parallel DEM through the real executable (tests/parallel/cases/dem_pour): serial against
-# mpirun -np 1, 2, 4 on slabs, blocks and METIS; a 2 -> 1 rank restart; the METIS re-balance;
-# refusals. A plain
-# GoogleTest program that starts the runs itself (one ctest entry per group of tests).
-add_executable(test_dem_mpi test_dem_mpi.cpp)
-target_link_libraries(test_dem_mpi PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
-target_compile_definitions(test_dem_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
-                                                TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-add_dependencies(test_dem_mpi tribofix)
-foreach(group Pour Monitor Restart Snapshots LoadBalance Outlet Unsupported)
-  if(group STREQUAL "Pour")
-    set(_filter "Layouts/DemMpiPour.*")
-  else()
-    set(_filter "DemMpi.*${group}*")
-  endif()
-  add_test(NAME parallel.dem_mpi.${group} COMMAND test_dem_mpi --gtest_filter=${_filter})
-  set_tests_properties(parallel.dem_mpi.${group} PROPERTIES
-    LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
-endforeach()
+# A GoogleTest program (test_<name>.cpp, helpers in run_support.h) that starts the real
+# executable itself, serially and under mpirun: one ctest entry parallel.<name>.<group> per
+# GROUP=FILTER argument (FILTER: the --gtest_filter of that group).
+function(tribofix_executable_mpi_test name)
+  add_executable(test_${name} test_${name}.cpp)
+  target_link_libraries(test_${name} PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
+  target_compile_definitions(test_${name} PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
+                                                  TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                  TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(test_${name} tribofix)
+  foreach(entry IN LISTS ARGN)
+    string(FIND "${entry}" "=" at)
+    string(SUBSTRING "${entry}" 0 ${at} group)
+    math(EXPR from "${at} + 1")
+    string(SUBSTRING "${entry}" ${from} -1 filter)
+    add_test(NAME parallel.${name}.${group} COMMAND test_${name} --gtest_filter=${filter})
+    set_tests_properties(parallel.${name}.${group} PROPERTIES
+      LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
+  endforeach()
+endfunction()
 
-# The charged DEM (electrostatics + tribocharging) through the real executable
-# (tests/parallel/cases/charged_bed): serial against mpirun -np 1, 2, 4 (slabs, blocks, METIS)
-# for COULOMB, DIPOLE and DIPOLE_LR; a 2 -> 1 rank restart; neutral particles stay neutral.
-add_executable(test_es_mpi test_es_mpi.cpp)
-target_link_libraries(test_es_mpi PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
-target_compile_definitions(test_es_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
-                                               TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                               TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-add_dependencies(test_es_mpi tribofix)
-foreach(group Models Restart Neutral Unsupported)
-  if(group STREQUAL "Models")
-    set(_filter "Models/EsMpi.*")
-  else()
-    set(_filter "EsMpi${group}.*")
-  endif()
-  add_test(NAME parallel.es_mpi.${group} COMMAND test_es_mpi --gtest_filter=${_filter})
-  set_tests_properties(parallel.es_mpi.${group} PROPERTIES
-    LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
-endforeach()
+# The parallel DEM (tests/parallel/cases/dem_pour): serial against mpirun -np 1, 2, 4 on slabs,
+# blocks and METIS; a 2 -> 1 rank restart; collective snapshots; the METIS re-balance; an
+# outlet; refusals.
+tribofix_executable_mpi_test(dem_mpi
+  "Pour=Layouts/DemMpiPour.*" "Monitor=DemMpi.*Monitor*" "Restart=DemMpi.*Restart*"
+  "Snapshots=DemMpi.*Snapshots*" "LoadBalance=DemMpi.*LoadBalance*" "Outlet=DemMpi.*Outlet*"
+  "Unsupported=DemMpi.*Unsupported*")
+
+# The charged DEM (electrostatics + tribocharging, tests/parallel/cases/charged_bed): serial
+# against mpirun -np 1, 2, 4 (slabs, blocks, METIS) for COULOMB, DIPOLE and DIPOLE_LR; a 2 -> 1
+# rank restart; neutral particles stay neutral.
+tribofix_executable_mpi_test(es_mpi
+  "Models=Models/EsMpi.*" "Restart=EsMpiRestart.*" "Neutral=EsMpiNeutral.*" "Unsupported=EsMpiUnsupported.*")
 
 # CFD-DEM on several ranks (tests/parallel/cases/fluid_bed, the gas replicated): serial against
-# mpirun -np 1, 2 (slabs, METIS) and 4; GARG_2012 and SQUARE_DPVM at 2 ranks; a 2 -> 1 rank restart; an overpacked cell and a pure-CFD
-# case stop every rank. Like test_dem_mpi, a plain GoogleTest program that starts the runs.
-add_executable(test_cfd_dem_mpi test_cfd_dem_mpi.cpp)
-target_link_libraries(test_cfd_dem_mpi PRIVATE tribofix_core GTest::gtest_main tribofix_warnings)
-target_compile_definitions(test_cfd_dem_mpi PRIVATE TRIBOFIX_EXE="$<TARGET_FILE:tribofix>"
-                                                    TRIBOFIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                    TRIBOFIX_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-add_dependencies(test_cfd_dem_mpi tribofix)
-foreach(group Bed Schemes Restart Stops)
-  if(group STREQUAL "Bed")
-    set(_filter "Layouts/CfdDemMpiBed.*")
-  elseif(group STREQUAL "Schemes")
-    set(_filter "Schemes/CfdDemMpiScheme.*")
-  elseif(group STREQUAL "Restart")
-    set(_filter "CfdDemMpi.Restart*")
-  else()
-    set(_filter "CfdDemMpi.Overpacked*:CfdDemMpi.PureCfd*")
-  endif()
-  add_test(NAME parallel.cfd_dem_mpi.${group} COMMAND test_cfd_dem_mpi --gtest_filter=${_filter})
-  set_tests_properties(parallel.cfd_dem_mpi.${group} PROPERTIES
-    LABELS mpi PROCESSORS 4 RESOURCE_LOCK mpi TIMEOUT 900)
-endforeach()
+# mpirun -np 1, 2 (slabs, METIS) and 4; GARG_2012 and SQUARE_DPVM at 2 ranks; a 2 -> 1 rank
+# restart; an overpacked cell and a pure-CFD case stop every rank.
+tribofix_executable_mpi_test(cfd_dem_mpi
+  "Bed=Layouts/CfdDemMpiBed.*" "Schemes=Schemes/CfdDemMpiScheme.*" "Restart=CfdDemMpi.Restart*"
+  "Stops=CfdDemMpi.Overpacked*:CfdDemMpi.PureCfd*")

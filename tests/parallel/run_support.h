@@ -8,8 +8,11 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -73,6 +76,50 @@ std::vector<T> read_dataset(hid_t file, const char* name, hid_t type) {
   H5Sclose(space);
   H5Dclose(set);
   return values;
+}
+
+// The particles of a snapshot in id order (the file holds them in rank order): position and
+// velocity 3 values per particle, mass 1, and each requested scalar dataset of `extra` (read as
+// double, e.g. "charge", "phase") 1; an empty id list when the file or a dataset is missing.
+struct SnapshotParticles {
+  std::vector<long long> id;
+  std::vector<double> position, velocity, mass;
+  std::map<std::string, std::vector<double>> extra;
+  double time = 0.0;
+};
+
+inline SnapshotParticles read_snapshot_by_id(const std::filesystem::path& file,
+                                             const std::vector<std::string>& extra = {}) {
+  SnapshotParticles p;
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (h5 < 0) return p;
+  const auto id = read_dataset<long long>(h5, "id", H5T_NATIVE_LLONG);
+  const auto x = read_dataset<double>(h5, "position", H5T_NATIVE_DOUBLE);
+  const auto v = read_dataset<double>(h5, "velocity", H5T_NATIVE_DOUBLE);
+  const auto m = read_dataset<double>(h5, "mass", H5T_NATIVE_DOUBLE);
+  std::map<std::string, std::vector<double>> columns;
+  for (const std::string& name : extra) columns[name] = read_dataset<double>(h5, name.c_str(), H5T_NATIVE_DOUBLE);
+  const hid_t attr = H5Aopen(h5, "time", H5P_DEFAULT);
+  if (attr >= 0) {
+    H5Aread(attr, H5T_NATIVE_DOUBLE, &p.time);
+    H5Aclose(attr);
+  }
+  H5Fclose(h5);
+  for (const auto& [name, values] : columns)
+    if (values.size() != id.size()) return p;
+  std::vector<std::size_t> order(id.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  for (std::size_t k : order) {
+    p.id.push_back(id[k]);
+    for (int c = 0; c < 3; ++c) {
+      p.position.push_back(x[3 * k + c]);
+      p.velocity.push_back(v[3 * k + c]);
+    }
+    p.mass.push_back(m[k]);
+    for (const auto& [name, values] : columns) p.extra[name].push_back(values[k]);
+  }
+  return p;
 }
 
 }  // namespace tribofix::testing::runs

@@ -53,39 +53,17 @@ fs::path fresh_dir(const std::string& name) { return runs::fresh_dir("cfd_dem_mp
 
 
 // The final snapshot: particles sorted by id, and the gas group's P_G.
-struct State {
-  std::vector<long long> id;
-  std::vector<double> position, velocity, mass;  // 3, 3, 1 per particle
-  std::vector<double> pressure;                   // /gas/P_G
-  double time = 0.0;
+struct State : runs::SnapshotParticles {
+  std::vector<double> pressure;  // /gas/P_G
 };
 
 State read_state(const fs::path& file) {
   State s;
+  static_cast<runs::SnapshotParticles&>(s) = runs::read_snapshot_by_id(file);
   const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (h5 < 0) return s;
-  const auto id = read_dataset<long long>(h5, "id", H5T_NATIVE_LLONG);
-  const auto x = read_dataset<double>(h5, "position", H5T_NATIVE_DOUBLE);
-  const auto v = read_dataset<double>(h5, "velocity", H5T_NATIVE_DOUBLE);
-  const auto m = read_dataset<double>(h5, "mass", H5T_NATIVE_DOUBLE);
   s.pressure = read_dataset<double>(h5, "/gas/P_G", H5T_NATIVE_DOUBLE);
-  const hid_t attr = H5Aopen(h5, "time", H5P_DEFAULT);
-  if (attr >= 0) {
-    H5Aread(attr, H5T_NATIVE_DOUBLE, &s.time);
-    H5Aclose(attr);
-  }
   H5Fclose(h5);
-  std::vector<std::size_t> order(id.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
-  for (std::size_t k : order) {
-    s.id.push_back(id[k]);
-    for (int c = 0; c < 3; ++c) {
-      s.position.push_back(x[3 * k + c]);
-      s.velocity.push_back(v[3 * k + c]);
-    }
-    s.mass.push_back(m[k]);
-  }
   return s;
 }
 

@@ -43,40 +43,8 @@ constexpr double kVelocityTolerance = 1e-6;
 fs::path fresh_dir(const std::string& name, const fs::path& deck = kCase) { return runs::fresh_dir("dem_mpi", name, deck); }
 
 // The particles of a snapshot, sorted by id.
-struct Particles {
-  std::vector<long long> id;
-  std::vector<double> position, velocity, mass;  // 3, 3, 1 per particle
-  double time = 0.0;
-};
-
-
-Particles read_snapshot(const fs::path& file) {
-  Particles p;
-  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (h5 < 0) return p;
-  const auto id = read_dataset<long long>(h5, "id", H5T_NATIVE_LLONG);
-  const auto x = read_dataset<double>(h5, "position", H5T_NATIVE_DOUBLE);
-  const auto v = read_dataset<double>(h5, "velocity", H5T_NATIVE_DOUBLE);
-  const auto m = read_dataset<double>(h5, "mass", H5T_NATIVE_DOUBLE);
-  const hid_t attr = H5Aopen(h5, "time", H5P_DEFAULT);
-  if (attr >= 0) {
-    H5Aread(attr, H5T_NATIVE_DOUBLE, &p.time);
-    H5Aclose(attr);
-  }
-  H5Fclose(h5);
-  std::vector<std::size_t> order(id.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
-  for (std::size_t k : order) {
-    p.id.push_back(id[k]);
-    for (int c = 0; c < 3; ++c) {
-      p.position.push_back(x[3 * k + c]);
-      p.velocity.push_back(v[3 * k + c]);
-    }
-    p.mass.push_back(m[k]);
-  }
-  return p;
-}
+using Particles = runs::SnapshotParticles;
+Particles read_snapshot(const fs::path& file) { return runs::read_snapshot_by_id(file); }
 
 fs::path final_snapshot(const fs::path& dir) { return dir / "POUR_particles_000002.h5"; }  // t = 0.06 s
 

@@ -59,14 +59,11 @@ constexpr double kTotalChargeTolerance = 1e-12;
 // DES_CHARGE_INIT(1), DES_CHARGE_INIT(2) of the case file, C.
 constexpr std::array<double, 2> kChargeInit{3.0e-11, -3.0e-11};
 
-
 fs::path fresh_dir(const std::string& name) { return runs::fresh_dir("es_mpi", name, kCase); }
 
-
 // The particles of the final snapshot (sorted by id) and the last monitor row's charges.
-struct State {
-  std::vector<long long> id;
-  std::vector<double> position, velocity, mass, charge;
+struct State : runs::SnapshotParticles {
+  std::vector<double> charge;
   double particle_charge = 0.0, wall_charge = 0.0;  // monitor: charge_particles_total, charge_wall_total
   double initial_charge = 0.0;                      // sum of DES_CHARGE_INIT over the particles
   double time = 0.0;
@@ -92,39 +89,16 @@ std::map<std::string, double> monitor_row(const fs::path& csv, bool first) {
 
 State read_state(const fs::path& dir, std::array<double, 2> initial_charge = kChargeInit) {
   State p;
-  const fs::path file = dir / "BED_particles_000002.h5";  // t = 0.02 s
-  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (h5 < 0) return p;
-  const auto id = read_dataset<long long>(h5, "id", H5T_NATIVE_LLONG);
-  const auto x = read_dataset<double>(h5, "position", H5T_NATIVE_DOUBLE);
-  const auto v = read_dataset<double>(h5, "velocity", H5T_NATIVE_DOUBLE);
-  const auto m = read_dataset<double>(h5, "mass", H5T_NATIVE_DOUBLE);
-  const auto q = read_dataset<double>(h5, "charge", H5T_NATIVE_DOUBLE);
-  const auto phase = read_dataset<long long>(h5, "phase", H5T_NATIVE_LLONG);
-  const hid_t attr = H5Aopen(h5, "time", H5P_DEFAULT);
-  if (attr >= 0) {
-    H5Aread(attr, H5T_NATIVE_DOUBLE, &p.time);
-    H5Aclose(attr);
-  }
-  H5Fclose(h5);
-  if (q.size() != id.size() || phase.size() != id.size()) return p;
-  std::vector<std::size_t> order(id.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
-  for (std::size_t k : order) {
-    p.id.push_back(id[k]);
-    for (int c = 0; c < 3; ++c) {
-      p.position.push_back(x[3 * k + c]);
-      p.velocity.push_back(v[3 * k + c]);
-    }
-    p.mass.push_back(m[k]);
-    p.charge.push_back(q[k]);
-  }
+  // t = 0.02 s; no ids when the file, its charge or its phase is missing.
+  static_cast<runs::SnapshotParticles&>(p) =
+      runs::read_snapshot_by_id(dir / "BED_particles_000002.h5", {"charge", "phase"});
+  if (p.id.empty()) return p;
+  p.charge = p.extra.at("charge");
   const std::map<std::string, double> row = monitor_row(dir / "BED_monitor.csv", false);
   p.particle_charge = row.count("charge_particles_total") ? row.at("charge_particles_total") : std::nan("");
   p.wall_charge = row.count("charge_wall_total") ? row.at("charge_wall_total") : std::nan("");
   // The initial charge from DES_CHARGE_INIT(phase) of the case file, summed in id order.
-  for (std::size_t k : order) p.initial_charge += phase[k] == 1 ? initial_charge[0] : initial_charge[1];
+  for (const double phase : p.extra.at("phase")) p.initial_charge += phase == 1.0 ? initial_charge[0] : initial_charge[1];
   return p;
 }
 
