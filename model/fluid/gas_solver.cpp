@@ -51,11 +51,38 @@ GasSolver::GasSolver(grid::CartesianGrid grid, GasBoundaries boundaries, GasSett
     momentum_matrix_[sz(a)].resize(grid_.face_counts(a));
     momentum_rhs_[sz(a)].assign(faces, 0.0);
     momentum_solver_[sz(a)] = std::make_unique<KrylovSolver>(settings_.momentum[sz(a)], faces, sundials_);
+    face_end_[sz(a)] = faces;
   }
   pressure_matrix_.resize(grid_.cells());
   pressure_rhs_.assign(cells, 0.0);
   pressure_correction_.assign(cells, 0.0);
   pressure_solver_ = std::make_unique<KrylovSolver>(settings_.pressure, cells, sundials_);
+  cell_end_ = cells;
+}
+
+void GasSolver::distribute(std::shared_ptr<const SlabPartition> partition) {
+  if (!partition || partition->slab_axis() != grid_.active_axes() - 1 ||
+      partition->layers() != grid_.cells(partition->slab_axis()))
+    throw std::logic_error("GasSolver::distribute: the slabs must split the slowest active axis' cells");
+  partition_ = std::move(partition);
+  for (int a = 0; a < grid_.active_axes(); ++a) {
+    momentum_solver_[sz(a)] =
+        std::make_unique<KrylovSolver>(settings_.momentum[sz(a)], grid_.face_counts(a), sundials_, *partition_);
+    face_begin_[sz(a)] = momentum_solver_[sz(a)]->row_begin();
+    face_end_[sz(a)] = face_begin_[sz(a)] + momentum_solver_[sz(a)]->size();
+  }
+  pressure_solver_ = std::make_unique<KrylovSolver>(settings_.pressure, grid_.cells(), sundials_, *partition_);
+  cell_begin_ = pressure_solver_->row_begin();
+  cell_end_ = cell_begin_ + pressure_solver_->size();
+}
+
+void GasSolver::gather_rows(int axis, std::vector<double>& field) const {
+  if (!partition_) return;
+  const std::array<int, 3> counts = axis < 0 ? grid_.cells() : grid_.face_counts(axis);
+  const int slab = partition_->slab_axis();
+  std::size_t plane = 1;
+  for (int a = 0; a < slab; ++a) plane *= sz(counts[sz(a)]);
+  partition_->gather(field, plane, counts[sz(slab)]);
 }
 
 void GasSolver::update_density() {
@@ -207,7 +234,7 @@ void GasSolver::assemble_momentum(int axis) {
   std::vector<Link> links;
   links.reserve(6);
 
-  for (std::size_t row = 0; row < A.size(); ++row) {
+  for (std::size_t row = face_begin_[sz(axis)]; row < face_end_[sz(axis)]; ++row) {
     if (fixed_[sz(axis)][row]) {
       A.diagonal(row) = 1.0;
       b[row] = fixed_value_[sz(axis)][row];
@@ -326,7 +353,7 @@ OuterStatus GasSolver::solve_momentum(int axis) {
   std::vector<double>& u = u_[sz(axis)];
   // Normalised residual (MFIX): sum |b - A u| / sum |a_P u|, before under-relaxation, with the floor below.
   std::vector<double> Au(u.size());
-  A.multiply(u, Au);
+  A.multiply(u, Au);  // u is whole on every rank; only this rank's rows of A are assembled and read
   double residual = 0.0, norm = 0.0, floor = 0.0;
   // sum a_P |u| of a component near zero (v in a channel) would make round-off look large: the
   // floor uses the largest gas speed of all components (at least 1e-6 m/s, a still gas).
@@ -335,7 +362,8 @@ OuterStatus GasSolver::solve_momentum(int axis) {
     for (const double value : u_[sz(a)]) speed = std::max(speed, std::fabs(value));
   const double alpha = settings_.relax_velocity[sz(axis)];
   const double area = grid_.face_area(axis);
-  for (std::size_t row = 0; row < u.size(); ++row) {
+  const std::size_t begin = face_begin_[sz(axis)], end = face_end_[sz(axis)];
+  for (std::size_t row = begin; row < end; ++row) {
     if (fixed_[sz(axis)][row]) {
       d_coefficient_[sz(axis)][row] = 0.0;
       continue;
@@ -350,10 +378,18 @@ OuterStatus GasSolver::solve_momentum(int axis) {
     const double eps_f = 0.5 * (cell_value(ep_, shifted(f, axis, -1)) + cell_value(ep_, f));
     d_coefficient_[sz(axis)][row] = eps_f * area / relaxed;  // SIMPLE: du = d (p'_P - p'_N)
   }
+  if (partition_) {
+    std::array<double, 3> sums{residual, norm, floor};
+    partition_->sum(sums);
+    residual = sums[0], norm = sums[1], floor = sums[2];
+  }
   report_.momentum_residual[sz(axis)] = residual / std::max(norm, floor);
-  const LinearSolveStats stats = momentum_solver_[sz(axis)]->solve(A, u, b);
+  const LinearSolveStats stats = momentum_solver_[sz(axis)]->solve(
+      A, std::span<double>(u).subspan(begin, end - begin), std::span<const double>(b).subspan(begin, end - begin));
   report_.linear_iterations[sz(axis)] = stats.iterations;
   report_.linear_failure = report_.linear_failure || stats.failed;
+  gather_rows(axis, u);
+  gather_rows(axis, d_coefficient_[sz(axis)]);
   return OuterStatus::Continue;
 }
 
@@ -363,7 +399,7 @@ void GasSolver::solve_pressure_correction() {
   std::vector<double>& b = pressure_rhs_;
   const double volume = grid_.cell_volume();
   double residual = 0.0, throughput = 0.0, floor = 0.0;
-  for (std::size_t c = 0; c < A.size(); ++c) {
+  for (std::size_t c = cell_begin_; c < cell_end_; ++c) {
     const grid::CellIndex ci = grid_.cell_index(c);
     double diagonal = 0.0, imbalance = (rho_[c] * ep_[c] - previous_mass_[c]) * volume / dt_;
     for (int a = 0; a < grid_.active_axes(); ++a) {
@@ -391,19 +427,32 @@ void GasSolver::solve_pressure_correction() {
     residual += std::fabs(imbalance);
     floor += 1e-6 * rho_[c] * ep_[c] * volume / dt_;  // a relative mass change of 1e-6 per step
   }
+  if (partition_) {
+    std::array<double, 3> sums{residual, throughput, floor};
+    partition_->sum(sums);
+    residual = sums[0], throughput = sums[1], floor = sums[2];
+  }
   mass_residual_ = residual / std::max(throughput, floor);
   // Closed incompressible box: the pressure level is free; hold p' = 0 in cell 0 (symmetric).
+  // Several ranks: each rank changes the rows it owns.
+  const auto owned = [&](std::size_t row) { return row >= cell_begin_ && row < cell_end_; };
   if (!settings_.ideal_gas && !boundaries_.has_pressure_boundary()) {
     for (int a = 0; a < grid_.active_axes(); ++a)
-      if (grid_.cells(a) > 1) A.neighbour(2 * a, A.stride(a)) = 0.0;
-    for (int d = 0; d < 6; ++d) A.neighbour(d, 0) = 0.0;
-    A.diagonal(0) = 1.0;
-    b[0] = 0.0;
+      if (grid_.cells(a) > 1 && owned(A.stride(a))) A.neighbour(2 * a, A.stride(a)) = 0.0;
+    if (owned(0)) {
+      for (int d = 0; d < 6; ++d) A.neighbour(d, 0) = 0.0;
+      A.diagonal(0) = 1.0;
+      b[0] = 0.0;
+    }
   }
   std::fill(pressure_correction_.begin(), pressure_correction_.end(), 0.0);
-  const LinearSolveStats stats = pressure_solver_->solve(A, pressure_correction_, b);
+  const std::size_t rows = cell_end_ - cell_begin_;
+  const LinearSolveStats stats =
+      pressure_solver_->solve(A, std::span<double>(pressure_correction_).subspan(cell_begin_, rows),
+                              std::span<const double>(b).subspan(cell_begin_, rows));
   report_.linear_iterations[3] = stats.iterations;
   report_.linear_failure = report_.linear_failure || stats.failed;
+  gather_rows(-1, pressure_correction_);  // the corrections below run over every row on every rank
 
   const std::vector<double>& pc = pressure_correction_;
   for (std::size_t c = 0; c < p_.size(); ++c) p_[c] += settings_.relax_pressure * pc[c];

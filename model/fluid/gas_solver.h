@@ -31,6 +31,7 @@
 #include "model/fluid/gas_boundary.h"
 #include "model/fluid/gas_settings.h"
 #include "model/fluid/krylov_solver.h"
+#include "model/fluid/slab_partition.h"
 #include "model/fluid/stencil_matrix.h"
 #include "model/grid/cartesian_grid.h"
 
@@ -51,6 +52,13 @@ class GasSolver {
   GasSolver(grid::CartesianGrid grid, GasBoundaries boundaries, GasSettings settings);
 
   const grid::CartesianGrid& grid() const { return grid_; }
+
+  // Several ranks (collective; before the first step): each rank assembles and solves its slab of
+  // rows of every equation, and the solved fields are gathered to every rank after each solve, so
+  // the fields stay whole and the same bits on every rank (slab_partition.h). The partition's slab
+  // axis must be the slowest active axis and its layers that axis' cell count.
+  void distribute(std::shared_ptr<const SlabPartition> partition);
+  const SlabPartition* partition() const { return partition_.get(); }
   const GasSettings& settings() const { return settings_; }
   const GasBoundaries& boundaries() const { return boundaries_; }
 
@@ -136,6 +144,8 @@ class GasSolver {
   OuterStatus solve_momentum(int axis);
   void solve_pressure_correction();
   void assemble_momentum(int axis);
+  // Several ranks: every rank's rows of a face field of axis (or of a cell field, axis -1) to every rank.
+  void gather_rows(int axis, std::vector<double>& field) const;
 
   grid::CartesianGrid grid_;
   GasBoundaries boundaries_;
@@ -165,6 +175,11 @@ class GasSolver {
   std::vector<double> pressure_rhs_, pressure_correction_;
   std::array<std::unique_ptr<KrylovSolver>, 3> momentum_solver_;
   std::unique_ptr<KrylovSolver> pressure_solver_;
+
+  // The rows this rank assembles and solves: all of them on one rank.
+  std::shared_ptr<const SlabPartition> partition_;
+  std::array<std::size_t, 3> face_begin_{}, face_end_{};
+  std::size_t cell_begin_ = 0, cell_end_ = 0;
 };
 
 }  // namespace tribofix::fluid

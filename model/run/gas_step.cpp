@@ -156,7 +156,21 @@ class GasStep final : public StepStage {
     // and runs the same step (docs/parallel.md "CFD-DEM on N ranks"); rank 0 writes its files.
     const WorldRanks world = world_ranks();
     writer_ = world.rank == 0;
-    if (world.size > 1) replicated_ = std::make_unique<parallel::ReplicatedGrid>(MPI_COMM_WORLD);
+    if (world.size > 1) {
+      replicated_ = std::make_unique<parallel::ReplicatedGrid>(MPI_COMM_WORLD);
+      // The gas solve in slabs of the slowest axis (docs/parallel.md "The gas solve on N ranks"),
+      // unless a slab would be empty or the deck asks for the replicated solve.
+      const int slab = solver_->grid().active_axes() - 1;
+      const int layers = solver_->grid().cells(slab);
+      if (deck_.string("GAS_DECOMPOSITION") == "SLABS") {
+        if (layers >= world.size)
+          solver_->distribute(std::make_shared<fluid::SlabPartition>(MPI_COMM_WORLD, slab, layers));
+        else
+          services.log(1, "gas: " + std::to_string(layers) + " cell layers along " + std::string(1, "IJK"[slab]) + " for " +
+                              std::to_string(world.size) + " ranks; GAS_DECOMPOSITION = 'SLABS' needs one layer per "
+                              "rank, so every rank solves the whole gas (as GAS_DECOMPOSITION = 'REPLICATED')");
+      }
+    }
     snapshots_ = std::make_unique<fluid::GasSnapshots>(run_dir_, ctx->run_name, snapshot_interval(deck_));
     try {
       if (restarted) {
@@ -191,10 +205,19 @@ class GasStep final : public StepStage {
                   fluid::linear_method_name(s.momentum[0].method), fluid::limiter_name(s.convection[0]),
                   fluid::linear_method_name(s.pressure.method), s.max_iterations, s.tolerance, s.dt_factor);
     services.log(2, line);
-    if (replicated_)
+    if (const fluid::SlabPartition* slabs = solver_->partition()) {
+      std::string layout;
+      for (int r = 0; r < slabs->ranks(); ++r)
+        layout += (r ? ", " : "") + std::to_string(slabs->first_layer(r) + 1) + "-" + std::to_string(slabs->end_layer(r));
+      services.log(2, "gas: solved in slabs of " + std::string(1, "IJK"[slabs->slab_axis()]) + " on " +
+                          std::to_string(slabs->ranks()) + " ranks (cell layers " + layout +
+                          "; each rank assembles and solves its rows, the solved fields are gathered to every rank; "
+                          "the fields' fingerprint is compared across the ranks after each step)");
+    } else if (replicated_) {
       services.log(2, "gas: replicated on " + std::to_string(replicated_->ranks()) +
                           " ranks (each deposits its own particles, the deposits are summed in rank order, every rank "
                           "solves the same step; the fields' fingerprint is compared across the ranks after each step)");
+    }
     flow_axis_ = main_flow_axis();
     monitor_ = std::make_unique<des::io::MonitorCsv>(run_dir_ / (ctx->run_name + "_gas_monitor.csv"),
                                                      des::io::superseded_folder(run_dir_, ctx->run_name));

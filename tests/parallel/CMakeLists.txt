@@ -26,6 +26,7 @@ tribofix_mpi_test(test_halo)
 tribofix_mpi_test(test_particles)
 tribofix_mpi_test(test_particle_io)
 tribofix_mpi_test(test_replicated_grid)
+tribofix_mpi_test(test_gas_slabs)
 
 # N -> M restart: a file written by 2 ranks, read at 1 and at 4 ranks (separate mpirun runs; the
 # fixture orders them and ctest -R of a reader pulls the writer in).
@@ -78,8 +79,8 @@ tribofix_executable_mpi_test(dem_mpi
 tribofix_executable_mpi_test(es_mpi
   "Models=Models/EsMpi.*" "Restart=EsMpiRestart.*" "Neutral=EsMpiNeutral.*" "Unsupported=EsMpiUnsupported.*")
 
-# CFD-DEM on several ranks (tests/parallel/cases/fluid_bed, the gas replicated): serial against
-# mpirun -np 1, 2 (slabs, METIS) and 4; GARG_2012 and SQUARE_DPVM at 2 ranks; a 2 -> 1 rank
+# CFD-DEM on several ranks (tests/parallel/cases/fluid_bed, the gas in slabs or replicated): serial against
+# mpirun -np 1, 2 (slabs, METIS, replicated gas) and 4; GARG_2012 and SQUARE_DPVM at 2 ranks; a 2 -> 1 rank
 # restart; an overpacked cell and a pure-CFD case stop every rank.
 tribofix_executable_mpi_test(cfd_dem_mpi
   "Bed=Layouts/CfdDemMpiBed.*" "Schemes=Schemes/CfdDemMpiScheme.*" "Restart=CfdDemMpi.Restart*"

@@ -179,6 +179,7 @@ struct Layout {
   const char* name;
   int ranks;
   std::vector<std::string> overrides;
+  bool replicated_gas = false;  // GAS_DECOMPOSITION = 'REPLICATED'
 };
 
 class CfdDemMpiBed : public ::testing::TestWithParam<Layout> {};
@@ -192,7 +193,9 @@ TEST_P(CfdDemMpiBed, SameBedAsTheSerialRun) {
   if (layout.ranks > 1) {
     const std::string n = std::to_string(layout.ranks);
     EXPECT_NE(r.output.find("parallel DEM: " + n + " ranks"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("gas: replicated on " + n + " ranks"), std::string::npos) << r.output;
+    const std::string gas = layout.replicated_gas ? "gas: replicated on " + n + " ranks"
+                                                  : "gas: solved in slabs of K on " + n + " ranks";
+    EXPECT_NE(r.output.find(gas), std::string::npos) << r.output;
   }
   // mpirun -np 1 is the serial path: the same bits.
   expect_same(read_state(final_snapshot(reference)), read_state(final_snapshot(dir)), layout.name, layout.ranks == 1);
@@ -208,8 +211,11 @@ INSTANTIATE_TEST_SUITE_P(
     Layouts, CfdDemMpiBed,
     // np2_slabs: NODESJ = 2 (the default) cuts at y = 3 mm, inside the bed; np4_blocks: four
     // vertical columns, each through the whole bed; np2_metis: particle-weighted METIS parts.
+    // The gas is solved in slabs of k (4 cell layers: one per rank at 4 ranks) except in
+    // np2_replicated (every rank solves the whole gas).
     ::testing::Values(Layout{"np1", 1, {}}, Layout{"np2_slabs", 2, {}},
                       Layout{"np2_metis", 2, {"DOMAIN_DECOMPOSITION=METIS"}},
+                      Layout{"np2_replicated", 2, {"GAS_DECOMPOSITION=REPLICATED"}, true},
                       Layout{"np4_blocks", 4, {"NODESI=2", "NODESJ=1", "NODESK=2"}}),
     [](const ::testing::TestParamInfo<Layout>& param) { return std::string(param.param.name); });
 
@@ -235,7 +241,7 @@ TEST_P(CfdDemMpiScheme, TwoRanksAsTheSerialRun) {
   ASSERT_EQ(a.exit_code, 0) << a.output;
   const RunResult b = run_case(parallel, 2, overrides);
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  EXPECT_NE(b.output.find("gas: replicated on 2 ranks"), std::string::npos) << b.output;
+  EXPECT_NE(b.output.find("gas: solved in slabs of K on 2 ranks"), std::string::npos) << b.output;
   expect_same(read_state(final_snapshot(serial)), read_state(final_snapshot(parallel)), name);
   expect_same_pressure_drop(serial, parallel, name);
   fs::remove_all(serial);

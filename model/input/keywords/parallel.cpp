@@ -41,6 +41,11 @@ const tfx_keyword_spec kTable[] = {
      .doc = "Re-partition (METIS) at a DLB_DT check when max/mean particles per rank exceeds this "
             "(TriboFIX)",
      .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
+    {.name = "GAS_DECOMPOSITION", .type = TFX_KW_STRING, .shape = "", .unit = "",
+     .default_value = "'SLABS'", .range = "", .allowed = "SLABS|REPLICATED", .category = kPar,
+     .doc = "CFD-DEM on N ranks: SLABS = each rank solves a slab of the gas cells' slowest axis "
+            "(k; j in 2-D), REPLICATED = every rank solves the whole gas (TriboFIX)",
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DLB_NODESI", .type = TFX_KW_INTEGER, .shape = "1:100", .unit = "",
      .default_value = "0", .range = "[0,)", .allowed = "", .category = kPar,
      .doc = "Blocks in x of candidate layout n tried by dynamic load balancing (see DLB_DT)",
