@@ -169,15 +169,29 @@ double GasSolver::face_mass_density(int axis, const grid::CellIndex& f) const {
   return rho_[grid_.cell(inside)] * bc.volume_fraction;  // inflow: the BC's eps_g, the gas density next to it
 }
 
-void GasSolver::update_mass_fluxes() {
+void GasSolver::update_mass_fluxes(bool whole) {
   for (int a = 0; a < 3; ++a) {
     std::vector<double>& m = mass_flux_[sz(a)];
     if (a >= grid_.active_axes()) {
       std::fill(m.begin(), m.end(), 0.0);
       continue;
     }
+    // Several ranks, inside an outer iteration: the fluxes this rank's assembly reads, the faces
+    // within two layers of its slab (its stencils reach one); the inputs are whole on every rank,
+    // so these are the bits a whole update gives.
+    std::size_t begin = 0, end = m.size();
+    if (partition_ && !whole) {
+      const int slab = partition_->slab_axis();
+      const std::array<int, 3> counts = grid_.face_counts(a);
+      std::size_t plane = 1;
+      for (int b = 0; b < slab; ++b) plane *= sz(counts[sz(b)]);
+      const int first = std::max(0, partition_->first_layer(partition_->rank()) - 2);
+      const int last = std::min(counts[sz(slab)], partition_->end_layer(partition_->rank()) + 3);
+      begin = sz(first) * plane;
+      end = sz(last) * plane;
+    }
     const double area = grid_.face_area(a);
-    for (std::size_t f = 0; f < m.size(); ++f)
+    for (std::size_t f = begin; f < end; ++f)
       m[f] = face_mass_density(a, grid_.face_index(a, f)) * u_[sz(a)][f] * area;
   }
 }
@@ -353,7 +367,7 @@ OuterStatus GasSolver::solve_momentum(int axis) {
   std::vector<double>& u = u_[sz(axis)];
   // Normalised residual (MFIX): sum |b - A u| / sum |a_P u|, before under-relaxation, with the floor below.
   std::vector<double> Au(u.size());
-  A.multiply(u, Au);  // u is whole on every rank; only this rank's rows of A are assembled and read
+  A.multiply_rows(u, Au, face_begin_[sz(axis)], face_end_[sz(axis)]);  // u is whole on every rank
   double residual = 0.0, norm = 0.0, floor = 0.0;
   // sum a_P |u| of a component near zero (v in a channel) would make round-off look large: the
   // floor uses the largest gas speed of all components (at least 1e-6 m/s, a still gas).
@@ -474,12 +488,12 @@ OuterStatus GasSolver::iterate() {
   report_ = OuterIterationReport{};
   report_.iteration = iteration_;
   if (before_iteration_) before_iteration_(*this);
-  update_mass_fluxes();
+  update_mass_fluxes(false);
   for (int a = 0; a < grid_.active_axes(); ++a) solve_momentum(a);
-  update_mass_fluxes();
+  update_mass_fluxes(false);
   solve_pressure_correction();
   update_density();
-  update_mass_fluxes();
+  update_mass_fluxes();  // whole: the monitors read the boundary fluxes after the step
   report_.mass_residual = mass_residual_;
 
   double worst = report_.mass_residual;

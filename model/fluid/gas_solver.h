@@ -133,7 +133,8 @@ class GasSolver {
 
  private:
   // A face's "rho eps" in the mass flux, and the mass flux through it (kg/s, along +axis).
-  void update_mass_fluxes();
+  // whole = false: several ranks may update only the faces their own rows read.
+  void update_mass_fluxes(bool whole = true);
   double face_mass_density(int axis, const grid::CellIndex& f) const;
   void update_density();
   // field at cell c clamped into the grid (inline: the momentum assembly calls it ~20 times a row).

@@ -4,6 +4,7 @@
 // Direction d = 0..5 is west, east, south, north, bottom, top (-x, +x, -y, +y, -z, +z).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <span>
@@ -39,6 +40,20 @@ class StencilMatrix {
   double& neighbour(int d, std::size_t row) { return neighbour_[static_cast<std::size_t>(d)][row]; }
   double neighbour(int d, std::size_t row) const { return neighbour_[static_cast<std::size_t>(d)][row]; }
   std::span<const double> diagonal_span() const { return diagonal_; }
+
+  // y[r] = (A x)[r] for the rows [begin, end) only (x whole; the other entries of y untouched),
+  // with multiply's operations in its order.
+  void multiply_rows(std::span<const double> x, std::span<double> y, std::size_t begin, std::size_t end) const {
+    const std::size_t n = size();
+    for (std::size_t r = begin; r < end; ++r) y[r] = diagonal_[r] * x[r];
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::size_t s = stride(axis);
+      const std::vector<double>& lo = neighbour_[static_cast<std::size_t>(2 * axis)];
+      const std::vector<double>& hi = neighbour_[static_cast<std::size_t>(2 * axis + 1)];
+      for (std::size_t r = std::max(begin, s); r < end; ++r) y[r] -= lo[r] * x[r - s];
+      for (std::size_t r = begin; r < end && r + s < n; ++r) y[r] -= hi[r] * x[r + s];
+    }
+  }
 
   // y = A x.
   void multiply(std::span<const double> x, std::span<double> y) const {
