@@ -31,6 +31,7 @@ target_sources(tribofix_core PRIVATE
   run/module_table.cpp
   run/run_log.cpp
   run/restart_file.cpp
+  run/collective_restart.cpp
   run/run_loop.cpp
   run/parallel_support.cpp
   run/run_validation.cpp

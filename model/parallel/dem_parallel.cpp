@@ -598,4 +598,20 @@ std::vector<PairHistory> DemParallel::gather_history(const des::DemSolver& solve
   return unpack(alltoallv(comm_, outgoing));
 }
 
+std::vector<PairHistory> DemParallel::restart_history(const des::DemSolver& solver) const {
+  std::vector<std::array<std::size_t, 2>> rows;
+  const std::vector<PairHistory> all = local_history(const_cast<des::DemSolver&>(solver), true, &rows);
+  const std::size_t owned = ghosts_->owned();
+  const std::int64_t* id = solver.particles().integer(des::Int::Id);
+  std::vector<PairHistory> out;
+  out.reserve(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const auto [i, j] = rows[k];
+    // A cross-rank pair is in the list of both ranks: the owner of the lower id writes it.
+    const bool keep = (i < owned && j < owned) || (i < owned ? id[i] < id[j] : id[j] < id[i]);
+    if (keep) out.push_back(all[k]);
+  }
+  return out;
+}
+
 }  // namespace tribofix::parallel

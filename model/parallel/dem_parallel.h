@@ -117,6 +117,10 @@ class DemParallel {
   // Collective: the contact history of every pair with an owned particle, on rank 0 (one entry
   // per pair).
   std::vector<PairHistory> gather_history(const des::DemSolver& solver) const;
+  // The contact history this rank writes into a collective restart (pair_history_io.h): every
+  // pair with an owned particle, each pair on one rank only (both owned: here; an owned and a
+  // ghost: on the rank that owns the lower id). Not collective.
+  std::vector<PairHistory> restart_history(const des::DemSolver& solver) const;
   // Rank 0: writes entries into the payloads of list (built over the gathered particles).
   static void apply_history(des::NeighborList& list, const des::ParticleStore& store, std::size_t spring,
                             std::size_t state, const std::vector<PairHistory>& entries, std::size_t owned);

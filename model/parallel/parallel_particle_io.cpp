@@ -177,6 +177,8 @@ void read_particles_collective(MPI_Comm comm, hid_t group, des::ParticleStore& s
   }
 }
 
+h5::Handle collective_file_access(MPI_Comm comm) { return mpio_access(comm); }
+
 h5::Handle create_collective_file(MPI_Comm comm, const std::filesystem::path& path) {
   h5::silence_errors();
   const h5::Handle fapl = mpio_access(comm);

@@ -33,6 +33,9 @@ namespace tribofix::parallel {
 // same calls with the same values for scalars and serial arrays). Throw RestartError.
 des::io::h5::Handle create_collective_file(MPI_Comm comm, const std::filesystem::path& path);  // truncates
 des::io::h5::Handle open_collective_file(MPI_Comm comm, const std::filesystem::path& path);    // read-only
+// The file access list those two use (MPI-IO on comm, collective metadata reads and writes), for
+// a caller that opens a file itself (model/run/collective_restart.cpp reopens rank 0's file).
+des::io::h5::Handle collective_file_access(MPI_Comm comm);
 
 // Collective, into an open group of a file opened with an MPI-IO file access list. Throws
 // tribofix::io::RestartError naming the dataset on an HDF5 failure.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "des/dem_setup.h"
+#include "des/io/h5_util.h"
 #include "des/io/monitor_csv.h"
 #include "des/io/particle_restart.h"
 #include "des/io/snapshot_writer.h"
@@ -14,8 +15,11 @@
 #include "des/particle_source.h"
 #include "des/wall_charge.h"
 #include "model/parallel/dem_parallel.h"
+#include "model/parallel/pair_history_io.h"
+#include "model/parallel/parallel_particle_io.h"
 #include "model/parallel/parallel_snapshot.h"
 #include "model/parallel/replicated_grid.h"
+#include "model/run/collective_restart.h"
 #include "model/run/parallel_support.h"
 #include "model/run/usr_context.h"
 
@@ -25,12 +29,13 @@ namespace {
 // The neighbour list's pair payloads (tangential springs, contact states) in the restart. The
 // list is rebuilt just before every restart write (DemSolver::rebuild_neighbors) and again from
 // the restored particles at a restart, so the slots of both builds are the same pairs in the
-// same order; the payloads are copied slot for slot after checking the pair count.
+// same order; the payloads are copied slot for slot after checking the pair count. A restart
+// written by N ranks holds the id-keyed layout instead (model/parallel/pair_history_io.h, written
+// by ParallelParticleSection below); reading accepts both, and applies that one by id.
 class ContactHistorySection final : public RestartSection {
  public:
   const char* name() const override { return "contact_history"; }
-  // The list whose payloads are written: the solver's, or (parallel runs) rank 0's list over
-  // the gathered particles, built as a restored serial run builds it.
+  // The list whose payloads a serial run writes: the solver's.
   void attach(des::NeighborList* list, std::size_t spring, std::size_t state) {
     list_ = list;
     spring_handle_ = spring;
@@ -43,15 +48,26 @@ class ContactHistorySection final : public RestartSection {
     write_payload(group, "state", state_handle_, pairs);
   }
   void read(hid_t group) override {
+    loaded_ = true;
+    keyed_ = parallel::is_pair_history(group);
+    if (keyed_) {
+      entries_ = parallel::read_pair_history(group);
+      return;
+    }
     pairs_ = static_cast<std::size_t>(des::io::read_restart_integer(group, "pairs"));
     spring_ = des::io::read_restart_doubles(group, "spring", 3);
     state_ = des::io::read_restart_doubles(group, "state", 2);
-    loaded_ = true;
   }
   // After the restored run built its list: copy the payloads in. False when the lists differ.
   bool apply(des::DemSolver& solver) const {
     if (!loaded_) return true;
     des::NeighborList& list = solver.neighbors();
+    if (keyed_) {
+      // Every rank holds every restored particle here: the whole list takes the entries.
+      parallel::DemParallel::apply_history(list, solver.particles(), solver.spring_payload(), solver.state_payload(),
+                                           entries_, solver.particles().size());
+      return true;
+    }
     if (list.pair_count() != pairs_ || spring_.size() != 3 * pairs_ || state_.size() != 2 * pairs_) return false;
     std::copy(spring_.begin(), spring_.end(), list.payload(solver.spring_payload()));
     std::copy(state_.begin(), state_.end(), list.payload(solver.state_payload()));
@@ -67,7 +83,49 @@ class ContactHistorySection final : public RestartSection {
   std::size_t spring_handle_ = 0, state_handle_ = 0;
   std::size_t pairs_ = 0;
   std::vector<double> spring_, state_;
+  std::vector<parallel::PairHistory> entries_;  // the id-keyed layout
   bool loaded_ = false;
+  bool keyed_ = false;
+};
+
+// The particles of a run on N > 1 ranks in the restart, in the group /particles of the serial
+// layout (des/io/particle_restart.h), written by write_restart_collective (collective_restart.h):
+// rank 0 writes the wall charge part (the merged field, the same on every rank) in the serial
+// pass; then every rank writes its owned rows (write_particles_collective: rank 0's rows, then
+// rank 1's, ...) and its share of the contact history in the id-keyed layout. No gather.
+class ParallelParticleSection final : public CollectiveRestartSection {
+ public:
+  ParallelParticleSection(const des::ParticleStore& store, const des::WallCharges& wall_charges)
+      : store_(store), wall_charges_(wall_charges) {}
+  const char* name() const override { return "particles"; }
+  // Before each write (prepare_restart): the owned rows and this rank's history entries.
+  void set(std::size_t owned, std::vector<parallel::PairHistory> history) {
+    owned_ = owned;
+    history_ = std::move(history);
+  }
+  void write(hid_t group) const override {
+    des::io::h5::Handle sub = create(group, wall_charges_.name());
+    wall_charges_.write(sub.get());
+  }
+  void write_collective(MPI_Comm comm, hid_t group) const override {
+    parallel::write_particles_collective(comm, group, store_, owned_);
+    des::io::h5::Handle sub = create(group, "contact_history");
+    parallel::write_pair_history_collective(comm, sub.get(), history_);
+  }
+  void read(hid_t) override { throw RestartError("ParallelParticleSection only writes"); }
+
+ private:
+  static des::io::h5::Handle create(hid_t group, const char* name) {
+    try {
+      return des::io::h5::create_group(group, name);
+    } catch (const des::io::h5::Error& e) {
+      throw RestartError(std::string("restart group /particles: ") + e.what());
+    }
+  }
+  const des::ParticleStore& store_;
+  const des::WallCharges& wall_charges_;
+  std::size_t owned_ = 0;
+  std::vector<parallel::PairHistory> history_;
 };
 
 // Cells of the case's grid along x, y, z (IMAX/JMAX/KMAX; 1 where undefined or NO_K).
@@ -96,6 +154,7 @@ class DemStep final : public StepStage {
   const char* name() const override { return "DEM"; }
 
   std::vector<RestartSection*> restart_sections() override {
+    if (parallel_write_section_) return {parallel_write_section_.get()};
     if (write_section_) return {write_section_.get()};
     return {&read_section_};
   }
@@ -107,22 +166,11 @@ class DemStep final : public StepStage {
     }
     // Every rank's wall deposits into the field rank 0 writes (collective).
     wall_charges_.merge([](std::span<double> values) { sum_over_world(values); });
-    // Collective: rank 0 gathers the particles and the contact history and builds the list a
-    // restored serial run builds from them (sorted first build), so the file is a serial restart
-    // that any rank count reads (N -> M; docs/parallel.md).
-    parallel_->gather(solver_->particles(), gathered_);
-    const std::vector<parallel::PairHistory> history = parallel_->gather_history(*solver_);
+    // Every rank writes its owned particles and its pairs' history into the file collectively
+    // (ParallelParticleSection; no gather): any rank count reads it (N -> M; docs/parallel.md).
+    parallel_write_section_->set(parallel_->owned(), parallel_->restart_history(*solver_));
     const std::string summary = parallel_->summary();
-    if (!parallel_->root()) return;
-    services_->log(2, summary);
-    const des::NeighborList::Settings& own = solver_->neighbors().settings();
-    gathered_list_ = std::make_unique<des::NeighborList>(
-        des::NeighborList::Settings{own.skin, own.rebuild_interval, 1, own.rebuild_margin});
-    const std::size_t spring = gathered_list_->add_pair_payload(3);
-    const std::size_t state = gathered_list_->add_pair_payload(2);
-    gathered_list_->build(gathered_, solver_->domain().search_box());
-    parallel::DemParallel::apply_history(*gathered_list_, gathered_, spring, state, history, gathered_.size());
-    history_.attach(gathered_list_.get(), spring, state);
+    if (parallel_->root()) services_->log(2, summary);
   }
 
   void initialize(tfx_context* ctx, StageServices& services, bool restarted) override {
@@ -162,9 +210,13 @@ class DemStep final : public StepStage {
     }
     history_.attach(&solver_->neighbors(), solver_->spring_payload(), solver_->state_payload());
     if (!start_parallel(ctx, services)) return;
-    write_section_ = std::make_unique<des::io::ParticleRestartSection>(parallel_ ? gathered_ : solver_->particles());
-    write_section_->add_part(history_);
-    write_section_->add_part(wall_charges_);
+    if (parallel_) {
+      parallel_write_section_ = std::make_unique<ParallelParticleSection>(solver_->particles(), wall_charges_);
+    } else {
+      write_section_ = std::make_unique<des::io::ParticleRestartSection>(solver_->particles());
+      write_section_->add_part(history_);
+      write_section_->add_part(wall_charges_);
+    }
     if (!wall_charges_.configure(solver_->domain(), grid_cells(deck_))) {
       tfx_fail(ctx, "the wall charge in the restart file does not fit this case's walls and grid (IMAX/JMAX/KMAX or "
                     "the wall BC regions changed since it was written)");
@@ -610,7 +662,8 @@ class DemStep final : public StepStage {
   ContactHistorySection history_;
   des::WallCharges wall_charges_;
   des::io::ParticleRestartSection read_section_;
-  std::unique_ptr<des::io::ParticleRestartSection> write_section_;
+  std::unique_ptr<des::io::ParticleRestartSection> write_section_;  // 1 rank
+  std::unique_ptr<ParallelParticleSection> parallel_write_section_;  // N ranks
   std::unique_ptr<des::DemSolver> solver_;
   std::unique_ptr<des::io::SnapshotWriter> snapshots_;
   std::string snapshot_run_name_;             // for the collective snapshots (every rank)
@@ -618,12 +671,10 @@ class DemStep final : public StepStage {
   std::unique_ptr<des::io::VtpOutput> vtp_;
   std::unique_ptr<des::io::MonitorCsv> monitor_;
   std::unique_ptr<des::PairLists> pair_lists_;
-  // Several ranks (else null): the decomposition, and rank 0's gathered particles for the outputs
-  // and the restart with the list built over them.
+  // Several ranks (else null): the decomposition, and rank 0's gathered particles for the VTK files.
   std::unique_ptr<parallel::DemParallel> parallel_;
   std::shared_ptr<parallel::ReplicatedGrid> replicated_;  // CFD-DEM on several ranks: the deposit sums
   des::ParticleStore gathered_;
-  std::unique_ptr<des::NeighborList> gathered_list_;
   tfx_context* ctx_ = nullptr;
   StageServices* services_ = nullptr;
 };

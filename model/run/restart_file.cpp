@@ -55,10 +55,9 @@ std::filesystem::path restart_path(const std::filesystem::path& run_dir, const s
   return run_dir / (run_name + "_RES.h5");
 }
 
-void write_restart(const std::filesystem::path& file, const RunState& state, const std::string& run_name,
-                   const std::vector<const RestartSection*>& sections) {
-  const std::filesystem::path temporary = des::io::temporary_path(file);
-  try {
+void write_restart_contents(const std::filesystem::path& temporary, const RunState& state, const std::string& run_name,
+                            const std::vector<const RestartSection*>& sections) {
+  {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by us, not printed by HDF5
     Handle h5(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!h5.ok()) throw RestartError("cannot create the restart file " + temporary.string());
@@ -90,6 +89,14 @@ void write_restart(const std::filesystem::path& file, const RunState& state, con
     // The close writes the last metadata: its failure means a broken file, which must not replace
     // the previous restart.
     if (H5Fclose(h5.release()) < 0) throw RestartError("cannot close " + temporary.string() + " (disk full?)");
+  }
+}
+
+void write_restart(const std::filesystem::path& file, const RunState& state, const std::string& run_name,
+                   const std::vector<const RestartSection*>& sections) {
+  const std::filesystem::path temporary = des::io::temporary_path(file);
+  try {
+    write_restart_contents(temporary, state, run_name, sections);
   } catch (...) {
     // The previous restart stays as it was; the half-written one goes.
     std::error_code ignored;

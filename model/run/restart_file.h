@@ -28,6 +28,11 @@ inline constexpr int kRestartFormatVersion = 1;
 
 std::filesystem::path restart_path(const std::filesystem::path& run_dir, const std::string& run_name);
 
+// The file's contents (/run, then each section's group) in a new HDF5 file at temporary (serial
+// HDF5, truncated), flushed and closed; no rename. Throws RestartError; the caller removes the
+// temporary on failure. write_restart and the collective writer (collective_restart.h) use it.
+void write_restart_contents(const std::filesystem::path& temporary, const RunState& state, const std::string& run_name,
+                            const std::vector<const RestartSection*>& sections);
 void write_restart(const std::filesystem::path& file, const RunState& state, const std::string& run_name,
                    const std::vector<const RestartSection*>& sections = {});
 RunState read_restart(const std::filesystem::path& file, const std::vector<RestartSection*>& sections = {});

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "des/io/atomic_file.h"
+#include "model/run/collective_restart.h"
 #include "model/run/module_state.h"
 #include "model/run/module_table.h"
 #include "model/run/parallel_support.h"
@@ -298,7 +299,8 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
   const std::filesystem::path stop_file = options.run_dir / kStopFileName;
 
   const auto save_restart = [&] {
-    // prepare_restart is collective in a parallel run (rank 0 gathers); rank 0 writes the file.
+    // prepare_restart is collective in a parallel run. One rank: the serial writer. Several: every
+    // rank writes its particles into the file collectively (collective_restart.h), rank 0 the rest.
     int written = 1;
     try {
       std::vector<const RestartSection*> parts{&module_state};
@@ -306,7 +308,11 @@ int run_simulation(const input::Deck& deck, const RunOptions& options,
         stage->prepare_restart();
         for (const RestartSection* section : stage->restart_sections()) parts.push_back(section);
       }
-      if (root) {
+      if (world.size > 1) {
+        write_restart_collective(MPI_COMM_WORLD, restart_file, RunState{ctx.time, ctx.dt, ctx.nstep}, run_name, parts);
+        log.write(LogLevel::Info, "restart written collectively by " + std::to_string(world.size) + " ranks at t = " +
+                                      sci(ctx.time) + " s: " + restart_file.filename().string());
+      } else if (root) {
         write_restart(restart_file, RunState{ctx.time, ctx.dt, ctx.nstep}, run_name, parts);
         log.write(LogLevel::Info, "restart written at t = " + sci(ctx.time) + " s: " + restart_file.filename().string());
       }
