@@ -15,6 +15,7 @@
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tribofix::testing::runs {
@@ -120,6 +121,89 @@ inline SnapshotParticles read_snapshot_by_id(const std::filesystem::path& file,
     for (const auto& [name, values] : columns) p.extra[name].push_back(values[k]);
   }
   return p;
+}
+
+// A restart file's particle section as the restart tests check it (docs/parallel.md "The DEM on N
+// ranks", Restart). A restart of N > 1 ranks is written collectively: every rank its owned rows
+// and its pairs' contact history in the id-keyed layout (attribute layout = "pair_ids", one row
+// per pair); a serial restart (and the old rank-0 gather) holds the list-order layout (attribute
+// pairs, one slot per pair of the rebuilt list). Empty fields when the file cannot be read.
+struct RestartParticles {
+  std::vector<long long> id;          // /particles/int/id, file order
+  long long count = -1;               // attribute /particles count
+  std::string history_layout;         // "pair_ids", "list" (attribute pairs) or "" (neither)
+  long long history_entries = -1;     // pair_ids: attribute entries
+  std::vector<long long> history_ids; // pair_ids: (lo, hi) per row
+};
+
+inline RestartParticles read_restart_particles(const std::filesystem::path& file) {
+  RestartParticles r;
+  const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (h5 < 0) return r;
+  r.id = read_dataset<long long>(h5, "particles/int/id", H5T_NATIVE_LLONG);
+  const auto integer_attribute = [](hid_t where, const char* name) {
+    long long value = -1;
+    if (H5Aexists(where, name) <= 0) return value;
+    const hid_t a = H5Aopen(where, name, H5P_DEFAULT);
+    H5Aread(a, H5T_NATIVE_LLONG, &value);
+    H5Aclose(a);
+    return value;
+  };
+  if (H5Lexists(h5, "particles", H5P_DEFAULT) > 0) {
+    const hid_t particles = H5Gopen2(h5, "particles", H5P_DEFAULT);
+    r.count = integer_attribute(particles, "count");
+    if (H5Lexists(particles, "contact_history", H5P_DEFAULT) > 0) {
+      const hid_t history = H5Gopen2(particles, "contact_history", H5P_DEFAULT);
+      if (H5Aexists(history, "layout") > 0) {
+        const hid_t a = H5Aopen(history, "layout", H5P_DEFAULT);
+        const hid_t type = H5Aget_type(a);
+        std::string text(H5Tget_size(type), '\0');
+        H5Aread(a, type, text.data());
+        r.history_layout = text.c_str();
+        H5Tclose(type);
+        H5Aclose(a);
+        r.history_entries = integer_attribute(history, "entries");
+        r.history_ids = read_dataset<long long>(history, "ids", H5T_NATIVE_LLONG);
+      } else if (H5Aexists(history, "pairs") > 0) {
+        r.history_layout = "list";
+      }
+      H5Gclose(history);
+    }
+    H5Gclose(particles);
+  }
+  H5Fclose(h5);
+  return r;
+}
+
+// What is wrong with dir/<run>_RES.h5 as a restart written collectively by `ranks` ranks (empty:
+// nothing): rank 0's log says so, the contact history is id-keyed with each pair once (a lower
+// and a higher id of particles in the file), the particles' ids are unique and as many as count.
+// The rank-0 gather that wrote the serial list-order layout fails it.
+inline std::string collective_restart_problems(const std::filesystem::path& dir, const std::string& run, int ranks) {
+  std::string problems;
+  const std::string line = "restart written collectively by " + std::to_string(ranks) + " ranks";
+  if (slurp(dir / (run + ".LOG")).find(line) == std::string::npos) problems += "no log line '" + line + "'; ";
+  const RestartParticles r = read_restart_particles(dir / (run + "_RES.h5"));
+  if (r.id.empty() || r.count != static_cast<long long>(r.id.size()))
+    problems += "count " + std::to_string(r.count) + " for " + std::to_string(r.id.size()) + " ids; ";
+  std::vector<long long> sorted = r.id;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) problems += "a particle id twice; ";
+  if (r.history_layout != "pair_ids") problems += "contact history layout '" + r.history_layout + "', not pair_ids; ";
+  if (r.history_entries < 0 || r.history_ids.size() != 2 * static_cast<std::size_t>(r.history_entries))
+    problems += "history entries " + std::to_string(r.history_entries) + " for " +
+                std::to_string(r.history_ids.size()) + " ids; ";
+  std::vector<std::pair<long long, long long>> pairs;
+  for (std::size_t e = 0; e + 1 < r.history_ids.size(); e += 2) {
+    const long long lo = r.history_ids[e], hi = r.history_ids[e + 1];
+    if (!(lo < hi) || !std::binary_search(sorted.begin(), sorted.end(), lo) ||
+        !std::binary_search(sorted.begin(), sorted.end(), hi))
+      problems += "history pair (" + std::to_string(lo) + ", " + std::to_string(hi) + ") not two particles, lower first; ";
+    pairs.emplace_back(lo, hi);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  if (std::adjacent_find(pairs.begin(), pairs.end()) != pairs.end()) problems += "a history pair twice; ";
+  return problems;
 }
 
 }  // namespace tribofix::testing::runs

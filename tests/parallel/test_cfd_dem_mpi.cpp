@@ -252,7 +252,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Scheme{"explicit", {"DES_EXPLICITLY_COUPLED=.T."}}),
     [](const ::testing::TestParamInfo<Scheme>& param) { return std::string(param.param.name); });
 
-// A restart written by 2 ranks at 3 ms (gas written by rank 0, the particles gathered there),
+// A restart written by 2 ranks at 3 ms (gas written by rank 0, the particles by every rank),
 // continued on 1 rank to 6 ms, ends where the serial run ends (the first 3 ms summed on 2 ranks).
 TEST(CfdDemMpi, RestartFromTwoRanksContinuesOnOne) {
   const fs::path& reference = serial_reference();
@@ -260,6 +260,7 @@ TEST(CfdDemMpi, RestartFromTwoRanksContinuesOnOne) {
   const RunResult first = run_case(dir, 2, {"TSTOP=0.003"});
   ASSERT_EQ(first.exit_code, 0) << first.output;
   ASSERT_TRUE(fs::exists(dir / "BED_RES.h5"));
+  EXPECT_EQ(runs::collective_restart_problems(dir, "BED", 2), "");  // every rank wrote its particles
   const RunResult second = run_case(dir, 0, {"RUN_TYPE=RESTART_1"});
   ASSERT_EQ(second.exit_code, 0) << second.output;
   expect_same(read_state(final_snapshot(reference)), read_state(final_snapshot(dir)), "restart 2 -> 1 ranks");
@@ -273,9 +274,11 @@ TEST(CfdDemMpi, RestartFromOneRankContinuesOnTwo) {
   const fs::path dir = fresh_dir("restart_1_2");
   const RunResult first = run_case(dir, 0, {"TSTOP=0.003"});
   ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_EQ(runs::read_restart_particles(dir / "BED_RES.h5").history_layout, "list");  // the serial format
   const RunResult second = run_case(dir, 2, {"RUN_TYPE=RESTART_1"});
   ASSERT_EQ(second.exit_code, 0) << second.output;
   expect_same(read_state(final_snapshot(reference)), read_state(final_snapshot(dir)), "restart 1 -> 2 ranks");
+  EXPECT_EQ(runs::collective_restart_problems(dir, "BED", 2), "");  // the final restart, by 2 ranks
   expect_same_pressure_drop(reference, dir, "restart 1 -> 2 ranks");
   fs::remove_all(dir);
 }

@@ -154,18 +154,49 @@ TEST(DemMpi, MonitorRowsMatchTheSerialRun) {
   fs::remove_all(parallel);
 }
 
-// A restart written by 2 ranks, continued on 1 rank, ends where the uninterrupted 2-rank run ends.
+// A restart written by 2 ranks (collectively), continued on 1 rank and on 4 ranks, ends where the
+// uninterrupted 2-rank run ends.
 TEST(DemMpi, RestartFromTwoRanksContinuesOnOne) {
   const fs::path whole = fresh_dir("restart_whole");
   const fs::path split = fresh_dir("restart_split");
+  const fs::path split4 = fresh_dir("restart_split4");
   const RunResult a = run_case(whole, 2, {"NODESI=2", "NODESJ=1"});
   ASSERT_EQ(a.exit_code, 0) << a.output;
   const RunResult first = run_case(split, 2, {"NODESI=2", "NODESJ=1", "TSTOP=0.03"});
   ASSERT_EQ(first.exit_code, 0) << first.output;
   ASSERT_TRUE(fs::exists(split / "POUR_RES.h5"));
+  // Written collectively (every rank its particles and pairs, no gather on rank 0).
+  EXPECT_EQ(runs::collective_restart_problems(split, "POUR", 2), "");
+  for (const fs::directory_entry& entry : fs::directory_iterator(split))
+    fs::copy(entry.path(), split4 / entry.path().filename(), fs::copy_options::overwrite_existing);
   const RunResult second = run_case(split, 0, {"RUN_TYPE=RESTART_1"});
   ASSERT_EQ(second.exit_code, 0) << second.output;
   expect_same(read_snapshot(final_snapshot(whole)), read_snapshot(final_snapshot(split)), "restart 2 -> 1 ranks");
+  // The same file continued on 4 ranks (blocks), which writes its final restart collectively.
+  const RunResult four = run_case(split4, 4, {"RUN_TYPE=RESTART_1", "NODESI=2", "NODESJ=1", "NODESK=2"});
+  ASSERT_EQ(four.exit_code, 0) << four.output;
+  expect_same(read_snapshot(final_snapshot(whole)), read_snapshot(final_snapshot(split4)), "restart 2 -> 4 ranks");
+  EXPECT_EQ(runs::collective_restart_problems(split4, "POUR", 4), "");
+  fs::remove_all(whole);
+  fs::remove_all(split);
+  fs::remove_all(split4);
+}
+
+// A serial restart keeps the serial (list-order) history layout and continues on 2 ranks.
+TEST(DemMpi, RestartFromOneRankContinuesOnTwo) {
+  const fs::path whole = fresh_dir("restart12_whole");
+  const fs::path split = fresh_dir("restart12_split");
+  const RunResult a = run_case(whole, 2, {"NODESI=2", "NODESJ=1"});
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const RunResult first = run_case(split, 0, {"TSTOP=0.03"});
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_EQ(runs::read_restart_particles(split / "POUR_RES.h5").history_layout, "list");
+  EXPECT_EQ(slurp(split / "POUR.LOG").find("restart written collectively"), std::string::npos);
+  // The check of the collective restart tells this (serial-format, rank-0) file from one.
+  EXPECT_NE(runs::collective_restart_problems(split, "POUR", 2), "");
+  const RunResult second = run_case(split, 2, {"RUN_TYPE=RESTART_1", "NODESI=2", "NODESJ=1"});
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  expect_same(read_snapshot(final_snapshot(whole)), read_snapshot(final_snapshot(split)), "restart 1 -> 2 ranks");
   fs::remove_all(whole);
   fs::remove_all(split);
 }

@@ -203,8 +203,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"dipole_lr_np2_metis", "DIPOLE_LR", 2, {"DOMAIN_DECOMPOSITION=METIS"}}),
     [](const ::testing::TestParamInfo<Case>& param) { return std::string(param.param.name); });
 
-// A restart written by 2 ranks (particles, contact history, wall charge, the modules' state: the
-// DIPOLE_LR cell field and refresh clocks), continued on 1 rank, ends where the uninterrupted
+// A restart written by 2 ranks (particles and contact history collectively by every rank; wall
+// charge and the modules' state, the DIPOLE_LR cell field and refresh clocks, by rank 0),
+// continued on 1 rank, ends where the uninterrupted
 // 2-rank run ends.
 TEST(EsMpiRestart, TwoRanksContinueOnOne) {
   const fs::path whole = fresh_dir("restart_whole");
@@ -213,6 +214,7 @@ TEST(EsMpiRestart, TwoRanksContinueOnOne) {
   ASSERT_EQ(a.exit_code, 0) << a.output;
   const RunResult first = run_case(split, 2, with_model("DIPOLE_LR", {"TSTOP=0.01"}));
   ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_EQ(runs::collective_restart_problems(split, "BED", 2), "");  // every rank wrote its particles
   ASSERT_TRUE(fs::exists(split / "BED_RES.h5"));
   const RunResult second = run_case(split, 0, with_model("DIPOLE_LR", {"RUN_TYPE=RESTART_1"}));
   ASSERT_EQ(second.exit_code, 0) << second.output;
@@ -230,10 +232,12 @@ TEST(EsMpiRestart, TwoRanksContinueOnFour) {
   ASSERT_EQ(a.exit_code, 0) << a.output;
   const RunResult first = run_case(split, 2, with_model("DIPOLE_LR", {"TSTOP=0.01"}));
   ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_EQ(runs::collective_restart_problems(split, "BED", 2), "");  // every rank wrote its particles
   const RunResult second =
       run_case(split, 4, with_model("DIPOLE_LR", {"RUN_TYPE=RESTART_1", "NODESI=2", "NODESJ=2"}));
   ASSERT_EQ(second.exit_code, 0) << second.output;
   expect_same(read_state(whole), read_state(split), "restart 2 -> 4 ranks", kFarField);
+  EXPECT_EQ(runs::collective_restart_problems(split, "BED", 4), "");  // the final restart, by 4 ranks
   fs::remove_all(whole);
   fs::remove_all(split);
 }
