@@ -66,8 +66,8 @@ function(tribofix_executable_mpi_test name)
 endfunction()
 
 # The parallel DEM (tests/parallel/cases/dem_pour): serial against mpirun -np 1, 2, 4 on slabs,
-# blocks and METIS; a 2 -> 1 rank restart; collective snapshots; the METIS re-balance; an
-# outlet; refusals.
+# blocks and METIS; collective restarts continued 2 -> 1, 2 -> 4 and 1 -> 2; collective snapshots;
+# the METIS re-balance; an outlet; refusals.
 tribofix_executable_mpi_test(dem_mpi
   "Pour=Layouts/DemMpiPour.*" "Monitor=DemMpi.*Monitor*" "Restart=DemMpi.*Restart*"
   "Snapshots=DemMpi.*Snapshots*" "LoadBalance=DemMpi.*LoadBalance*" "Outlet=DemMpi.*Outlet*"
