@@ -201,6 +201,40 @@ TEST(DemMpi, RestartFromOneRankContinuesOnTwo) {
   fs::remove_all(split);
 }
 
+// A 2-rank run killed inside its second restart write (TRIBOFIX_FAULT_INJECT: rank 0 SIGKILLs
+// itself in the serial pass, mpirun ends rank 1) keeps the first restart (t = 0.02 s) whole,
+// and continuing it on 2 ranks ends where the uninterrupted run ends.
+TEST(DemMpi, RestartKilledWhileWritingKeepsThePreviousOne) {
+  const fs::path whole = fresh_dir("restart_kill_whole");
+  const fs::path killed = fresh_dir("restart_kill");
+  const RunResult a = run_case(whole, 2, {"NODESI=2", "NODESJ=1"});
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ::setenv("TRIBOFIX_FAULT_INJECT", "kill-during-restart-write:2", 1);
+  const RunResult first = run_case(killed, 2, {"NODESI=2", "NODESJ=1", "RES_DT=0.02"});
+  ::unsetenv("TRIBOFIX_FAULT_INJECT");
+  ASSERT_NE(first.exit_code, 0) << first.output;
+  bool temporary = false;
+  for (const fs::directory_entry& entry : fs::directory_iterator(killed))
+    temporary = temporary || entry.path().filename().string().rfind("POUR_RES.h5.tmp.", 0) == 0;
+  EXPECT_TRUE(temporary) << "the kill did not hit the restart write";
+  const hid_t h5 = H5Fopen((killed / "POUR_RES.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(h5, 0) << "the first restart was lost";
+  double time = -1.0;
+  const hid_t run = H5Gopen2(h5, "run", H5P_DEFAULT);
+  const hid_t attr = H5Aopen(run, "time", H5P_DEFAULT);
+  H5Aread(attr, H5T_NATIVE_DOUBLE, &time);
+  H5Aclose(attr);
+  H5Gclose(run);
+  H5Fclose(h5);
+  EXPECT_NEAR(time, 0.02, 1e-12);
+  EXPECT_EQ(runs::collective_restart_problems(killed, "POUR", 2), "");
+  const RunResult second = run_case(killed, 2, {"RUN_TYPE=RESTART_1", "NODESI=2", "NODESJ=1", "RES_DT=0.02"});
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  expect_same(read_snapshot(final_snapshot(whole)), read_snapshot(final_snapshot(killed)), "killed restart 2 -> 2");
+  fs::remove_all(whole);
+  fs::remove_all(killed);
+}
+
 // The snapshots of a parallel run are written collectively (every rank its owned rows, no
 // gather) in the serial format: the XDMF index is the same text, every snapshot has the same
 // datasets with the same shapes and attributes, xdmf/vertices is 0..n-1, and the particles are
