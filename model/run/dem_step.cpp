@@ -168,6 +168,7 @@ class DemStep final : public StepStage {
     wall_charges_.merge([](std::span<double> values) { sum_over_world(values); });
     // Every rank writes its owned particles and its pairs' history into the file collectively
     // (ParallelParticleSection; no gather): any rank count reads it (N -> M; docs/parallel.md).
+    if (!parallel_write_section_) return;  // initialize stopped before it was made
     parallel_write_section_->set(parallel_->owned(), parallel_->restart_history(*solver_));
     const std::string summary = parallel_->summary();
     if (parallel_->root()) services_->log(2, summary);
