@@ -563,14 +563,15 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
   local[5] = static_cast<double>(solver.stats().outflows);
   double sums[6] = {0, 0, 0, 0, 0, 0};
   mpi_check(MPI_Allreduce(local, sums, 6, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
-  double max_local = solver.stats().max_overlap_ratio, max_global = 0.0;
-  mpi_check(MPI_Allreduce(&max_local, &max_global, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  double max_local[2] = {solver.stats().max_overlap_ratio, static_cast<double>(owned)}, max_global[2] = {0.0, 0.0};
+  mpi_check(MPI_Allreduce(max_local, max_global, 2, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
   DemTotals t;
   t.particles = sums[0];
   t.mass = sums[1];
   t.kinetic_energy = sums[2];
   t.contacts = sums[3];
-  t.max_overlap_ratio = max_global;
+  t.max_overlap_ratio = max_global[0];
+  t.particles_max = max_global[1];
   t.escapes = sums[4];
   t.outflows = sums[5];
   return t;

@@ -61,6 +61,7 @@ struct DemTotals {
   double max_overlap_ratio = 0.0;
   double escapes = 0.0;         // particles that left the domain since the start, summed
   double outflows = 0.0;        // particles that left through outlets since the start, summed
+  double particles_max = 0.0;   // owned particles of the fullest rank (load imbalance = max / mean)
 };
 
 class DemParallel {

@@ -301,6 +301,9 @@ class DemStep final : public StepStage {
                                                          des::io::superseded_folder(run_dir_, ctx->run_name));
         monitor_->add_dem_columns();
         monitor_->add_column("outflows");
+        // The load imbalance over time, max / mean owned particles per rank (1 on one rank; in
+        // every run, so that a restart onto another rank count keeps the column).
+        monitor_->add_column("rank_imbalance");
         for (const std::string& column : ctx->monitor_columns) monitor_->add_column(column);
         snapshots_->start(ctx->time, ctx->dt, restarted);
         vtp_->start(ctx->time, ctx->dt, restarted);
@@ -553,6 +556,8 @@ class DemStep final : public StepStage {
     monitor_->set("contacts", totals.contacts);
     monitor_->set("escapes", totals.escapes);
     monitor_->set("outflows", totals.outflows);
+    monitor_->set("rank_imbalance",
+                  totals.particles > 0.0 ? totals.particles_max * parallel_->ranks() / totals.particles : 1.0);
     // The modules publish global sums and maxima (tfx_allreduce_*): rank 0's values.
     if (ctx_)
       for (const auto& [column, value] : ctx_->monitor_values) monitor_->set(column, value);
@@ -572,6 +577,7 @@ class DemStep final : public StepStage {
     monitor_->set("contacts", static_cast<double>(stats.contacts));
     monitor_->set("escapes", static_cast<double>(stats.escapes));
     monitor_->set("outflows", static_cast<double>(stats.outflows));
+    monitor_->set("rank_imbalance", 1.0);
     if (ctx_)
       for (const auto& [column, value] : ctx_->monitor_values) monitor_->set(column, value);
     monitor_->write_row(time);

@@ -131,23 +131,40 @@ TEST(DemMpi, MonitorRowsMatchTheSerialRun) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Counts exact; the energy is a sum in another order (per rank, then over ranks): 1e-12 relative.
   std::istringstream a(slurp(serial / "POUR_monitor.csv")), b(slurp(parallel / "POUR_monitor.csv"));
+  // Except rank_imbalance (max / mean owned particles per rank): 1 serially, the log's figure at
+  // the end of the 2-rank run.
   std::string line_a, line_b;
-  std::size_t rows = 0;
+  std::size_t rows = 0, imbalance_column = 0;
+  double imbalance = 0.0;
   while (std::getline(a, line_a)) {
     ASSERT_TRUE(std::getline(b, line_b)) << "the 2-rank monitor is shorter";
     if (line_a.empty() || !(std::isdigit(static_cast<unsigned char>(line_a[0])) || line_a[0] == '-')) {
       EXPECT_EQ(line_a, line_b);  // header and comments
+      const std::size_t at = line_a.find(",rank_imbalance");
+      if (at != std::string::npos)
+        imbalance_column = static_cast<std::size_t>(std::count(line_a.begin(), line_a.begin() + at, ',')) + 1;
       continue;
     }
+    ASSERT_GT(imbalance_column, 0u) << "no rank_imbalance column in the header";
     std::istringstream fa(line_a), fb(line_b);
     std::string va, vb;
-    while (std::getline(fa, va, ',')) {
+    for (std::size_t column = 0; std::getline(fa, va, ','); ++column) {
       ASSERT_TRUE(std::getline(fb, vb, ',')) << line_b;
       const double x = std::stod(va), y = std::stod(vb);
+      if (column == imbalance_column) {
+        EXPECT_EQ(x, 1.0);
+        EXPECT_GE(y, 1.0);
+        EXPECT_LE(y, 2.0);
+        imbalance = y;
+        continue;
+      }
       EXPECT_LE(std::abs(x - y), 1e-12 * std::abs(x)) << line_a << "\n" << line_b;
     }
     ++rows;
   }
+  const std::size_t at = r.output.rfind("imbalance max/mean ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_NEAR(imbalance, std::stod(r.output.substr(at + 19)), 5e-4) << "the last row against the log's summary";
   EXPECT_FALSE(std::getline(b, line_b)) << "the 2-rank monitor is longer";
   EXPECT_GE(rows, 30u);
   fs::remove_all(serial);
@@ -330,9 +347,20 @@ TEST(DemMpi, OutletDrainsAsTheSerialRun) {
   const auto last_outflows = [](const fs::path& dir) {
     std::istringstream rows(slurp(dir / "POUR_monitor.csv"));
     std::string line, last;
-    while (std::getline(rows, line))
-      if (!line.empty()) last = line;
-    return std::stod(last.substr(last.rfind(',') + 1));  // outflows: the last column
+    std::size_t column = 0;  // outflows, by the header
+    while (std::getline(rows, line)) {
+      if (line.starts_with("time,")) {
+        const std::size_t at = line.find(",outflows");
+        column = at == std::string::npos ? 0 : static_cast<std::size_t>(std::count(line.begin(), line.begin() + at, ',')) + 1;
+      } else if (!line.empty()) {
+        last = line;
+      }
+    }
+    std::istringstream fields(last);
+    std::string field;
+    for (std::size_t c = 0; c <= column && std::getline(fields, field, ','); ++c) {
+    }
+    return column ? std::stod(field) : -1.0;
   };
   // The per-step outlet notes of every rank reach rank 0's log ("rank r: " for the others):
   // their counts add up to the outflows.
