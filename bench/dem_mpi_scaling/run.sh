@@ -60,7 +60,7 @@ for name, ranks in (("serial", 1), ("np2_nodesj", 2), ("np2_metis", 2)):
 lines = ["# Parallel DEM strong scaling (bench/dem_mpi_scaling/run.sh)", "",
          f"{n} particles, DTSOLID = {dtsolid:.4E} s. Substep cost: the wall-time difference of runs to 10 ms and to "
          f"2 ms without restarts, over the {steps} substeps between. Whole run: to 2 ms with a restart every 0.5 ms "
-         f"(seeding, start-up, gathers on rank 0 included). Load average at the start: {load} on 2 cores "
+         f"(seeding, start-up and the restart writes included). Load average at the start: {load} on 2 cores "
          "(shared machine: MPI waits for a descheduled peer).", "",
          "| run | ranks | ms per substep | speed-up (substeps) | efficiency | whole run s | speed-up (whole run) | imbalance max/mean at the restart writes |",
          "|---|---|---|---|---|---|---|---|"]

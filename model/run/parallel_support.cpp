@@ -22,13 +22,11 @@ WorldRanks world_ranks() {
 
 std::vector<std::string> parallel_blockers(const input::Deck& deck) {
   std::vector<std::string> out;
-  // CFD-DEM runs with the gas replicated on every rank (docs/parallel.md "CFD-DEM on N ranks");
-  // a gas without particles would only be solved N times over.
-  if (fluid::gas_requested(deck) && !des::dem_requested(deck))
-    out.emplace_back("the gas solver without DEM particles (pure CFD) is not parallel yet: the gas solve is not "
-                     "distributed over the ranks (it is replicated for CFD-DEM only)");
-  if (!des::dem_requested(deck))
-    out.emplace_back("only the DEM (SOLIDS_MODEL(1) = 'DEM'), with or without the gas, runs in parallel");
+  // The DEM, CFD-DEM and the gas alone (solved in slabs, docs/parallel.md "The gas solve on N
+  // ranks") run on N ranks.
+  if (!des::dem_requested(deck) && !fluid::gas_requested(deck))
+    out.emplace_back("only the DEM (SOLIDS_MODEL(1) = 'DEM'), with or without the gas, and the gas alone run in "
+                     "parallel");
   return out;
 }
 

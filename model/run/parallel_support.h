@@ -18,10 +18,10 @@ struct WorldRanks {
 };
 WorldRanks world_ranks();
 
-// Why this deck cannot run on several ranks yet (empty: it can): the parallel path is the DEM
-// (SOLIDS_MODEL(1) = 'DEM'), pure granular or CFD-DEM with the gas replicated on every rank, with
-// or without the electrostatics modules; a gas without particles is refused, and case plugins
-// are refused by the run loop by name (parallel_module).
+// Why this deck cannot run on several ranks yet (empty: it can): the parallel paths are the DEM
+// (SOLIDS_MODEL(1) = 'DEM'), pure granular or CFD-DEM, with or without the electrostatics
+// modules, and the gas alone (solved in slabs); case plugins are refused by the run loop by name
+// (parallel_module).
 std::vector<std::string> parallel_blockers(const input::Deck& deck);
 
 // The built-in modules that run on several ranks (the electrostatics: TRIBOCHARGING, ES_FORCES,

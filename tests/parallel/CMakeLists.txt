@@ -82,7 +82,7 @@ tribofix_executable_mpi_test(es_mpi
 
 # CFD-DEM on several ranks (tests/parallel/cases/fluid_bed, the gas in slabs or replicated): serial against
 # mpirun -np 1, 2 (slabs, METIS, replicated gas) and 4; GARG_2012 and SQUARE_DPVM at 2 ranks; a 2 -> 1 rank
-# restart; an overpacked cell and a pure-CFD case stop every rank.
+# restart; an overpacked cell stops every rank; a pure-CFD case runs in slabs at 2 and 4 ranks.
 tribofix_executable_mpi_test(cfd_dem_mpi
   "Bed=Layouts/CfdDemMpiBed.*" "Schemes=Schemes/CfdDemMpiScheme.*" "Restart=CfdDemMpi.Restart*"
-  "Stops=CfdDemMpi.Overpacked*:CfdDemMpi.PureCfd*")
+  "Stops=CfdDemMpi.Overpacked*" "PureCfd=CfdDemMpi.PureCfd*")

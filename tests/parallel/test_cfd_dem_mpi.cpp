@@ -8,7 +8,7 @@
 // bed pressure drop monitor within tolerances measured on this case (the deposit sums are added
 // in another order, and the round-off grows in the dense bed: see kPositionTolerance); the gas
 // files written once (rank 0); restarts 2 -> 1 and 1 -> 2 ranks; an overpacked
-// cell and a pure-CFD case stop every rank with one message.
+// cell stops every rank with one message; a pure-CFD case runs on 2 and 4 ranks.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <sys/wait.h>
@@ -303,23 +303,114 @@ TEST(CfdDemMpi, OverpackedCellStopsEveryRankWithOneMessage) {
   fs::remove_all(dir);
 }
 
-// A gas without particles (pure CFD) is still refused on several ranks: the gas solve is not
-// distributed, only replicated for CFD-DEM.
-TEST(CfdDemMpi, PureCfdIsRefused) {
-  const fs::path dir = fs::temp_directory_path() / ("tribofix_cfd_dem_mpi_cfd_" + std::to_string(::getpid()));
+// A gas without particles (pure CFD) runs on N ranks with the gas solved in slabs: a jet from a
+// mass inlet in the floor through a 6 x 24 x 6 column to a pressure outlet, converged tightly
+// (TOL_RESID 1e-8, LEQ_TOL 1e-10: at MFIX's default tolerances this case amplifies round-off to
+// 1e-4 within three outer iterations, serially too). At 2 and 4 ranks (K layers 3 + 3 and
+// 1 + 2 + 1 + 2) the final gas snapshot is the serial one within 1e-12 relative (measured 6e-16
+// at 2 ranks); the gas files are written once; a restart written at 2 ranks continues on 1.
+std::string pure_cfd_deck() {
+  return "RUN_NAME = 'CFD'\nRUN_TYPE = 'NEW'\nTIME = 0.0  TSTOP = 0.02  DT = 1.0E-3\n"
+         "X_MIN = 0.0  X_MAX = 0.01  Y_MIN = 0.0  Y_MAX = 0.04  Z_MIN = 0.0  Z_MAX = 0.01\n"
+         "IMAX = 6  JMAX = 24  KMAX = 6\nRO_G0 = 1.2  MU_G0 = 1.8E-5  MMAX = 0\n"
+         "IC_X_W(1) = 0.0  IC_X_E(1) = 0.01  IC_Y_S(1) = 0.0  IC_Y_N(1) = 0.04\n"
+         "IC_Z_B(1) = 0.0  IC_Z_T(1) = 0.01  IC_EP_G(1) = 1.0\n"
+         "IC_U_G(1) = 0.0  IC_V_G(1) = 0.0  IC_W_G(1) = 0.0\n"
+         "BC_TYPE(1) = 'MI'  BC_X_W(1) = 0.003  BC_X_E(1) = 0.007  BC_Y_S(1) = 0.0  BC_Y_N(1) = 0.0\n"
+         "BC_Z_B(1) = 0.003  BC_Z_T(1) = 0.007  BC_EP_G(1) = 1.0  BC_U_G(1) = 0.0  BC_V_G(1) = 0.5  BC_W_G(1) = 0.0\n"
+         "BC_P_G(1) = 0.0\n"
+         "BC_TYPE(2) = 'PO'  BC_X_W(2) = 0.0  BC_X_E(2) = 0.01  BC_Y_S(2) = 0.04  BC_Y_N(2) = 0.04\n"
+         "BC_Z_B(2) = 0.0  BC_Z_T(2) = 0.01  BC_P_G(2) = 0.0\n"
+         "RES_DT = 0.01  SPX_DT(1) = 0.01  DT_FAC = 1.0\n"
+         "TOL_RESID = 1.0E-8  MAX_NIT = 1000\n"
+         "LEQ_TOL(1) = 1.0E-10  LEQ_TOL(3) = 1.0E-10  LEQ_TOL(4) = 1.0E-10  LEQ_TOL(5) = 1.0E-10\n"
+         "LEQ_IT(1) = 200  LEQ_IT(3) = 100  LEQ_IT(4) = 100  LEQ_IT(5) = 100\n";
+}
+
+fs::path pure_cfd_dir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("tribofix_cfd_dem_mpi_cfd_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "mfix.dat") << "RUN_NAME = 'CFD'\nRUN_TYPE = 'NEW'\nTIME = 0.0  TSTOP = 0.001  DT = 1.0E-4\n"
-                                     "X_MIN = 0.0  X_MAX = 0.01  Y_MIN = 0.0  Y_MAX = 0.01  Z_MIN = 0.0  Z_MAX = 0.01\n"
-                                     "IMAX = 4  JMAX = 4  KMAX = 4\nRO_G0 = 1.2  MU_G0 = 1.8E-5\nMMAX = 0\n"
-                                     "IC_X_W(1) = 0.0  IC_X_E(1) = 0.01  IC_Y_S(1) = 0.0  IC_Y_N(1) = 0.01\n"
-                                     "IC_Z_B(1) = 0.0  IC_Z_T(1) = 0.01  IC_EP_G(1) = 1.0\n"
-                                     "IC_U_G(1) = 0.0  IC_V_G(1) = 0.0  IC_W_G(1) = 0.0\n";
-  const RunResult r = run_case(dir, 2, {});
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("cannot run on 2 MPI ranks"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("pure CFD"), std::string::npos) << r.output;
-  fs::remove_all(dir);
+  std::ofstream(dir / "mfix.dat") << pure_cfd_deck();
+  return dir;
+}
+
+// The newest gas snapshot of a run folder (RUN_NAME_gas_NNNNN.h5, the highest NNNNN).
+fs::path last_gas_snapshot(const fs::path& dir) {
+  fs::path newest;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("CFD_gas_") && name.ends_with(".h5") && (newest.empty() || name > newest.filename().string()))
+      newest = entry.path();
+  }
+  return newest;
+}
+
+// Largest |a - b| over the largest |a| of P_G, U_G, V_G, W_G of a gas snapshot.
+double gas_difference(const fs::path& a, const fs::path& b) {
+  double worst = 0.0;
+  const hid_t fa = H5Fopen(a.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), fb = H5Fopen(b.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (fa < 0 || fb < 0) {
+    ADD_FAILURE() << "cannot open " << a << " or " << b;
+    if (fa >= 0) H5Fclose(fa);
+    if (fb >= 0) H5Fclose(fb);
+    return 1.0;
+  }
+  for (const char* name : {"P_G", "U_G", "V_G", "W_G"}) {
+    const std::vector<double> x = read_dataset<double>(fa, name, H5T_NATIVE_DOUBLE);
+    const std::vector<double> y = read_dataset<double>(fb, name, H5T_NATIVE_DOUBLE);
+    EXPECT_EQ(x.size(), y.size()) << name;
+    EXPECT_FALSE(x.empty()) << name;
+    double scale = 1e-300, difference = 0.0;
+    for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
+      scale = std::max(scale, std::abs(x[i]));
+      difference = std::max(difference, std::abs(x[i] - y[i]));
+    }
+    worst = std::max(worst, difference / scale);
+  }
+  H5Fclose(fa);
+  H5Fclose(fb);
+  return worst;
+}
+
+TEST(CfdDemMpi, PureCfdRunsInSlabsAsTheSerialRun) {
+  const fs::path serial = pure_cfd_dir("serial");
+  const RunResult s = run_case(serial, 0, {});
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  for (const int ranks : {4, 2}) {  // 2 last: its restart check continues the serial run too
+    const fs::path dir = pure_cfd_dir("np" + std::to_string(ranks));
+    const RunResult r = run_case(dir, ranks, {});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("gas: solved in slabs of K on " + std::to_string(ranks) + " ranks"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(last_gas_snapshot(dir).filename(), last_gas_snapshot(serial).filename());
+    const double difference = gas_difference(last_gas_snapshot(serial), last_gas_snapshot(dir));
+    std::cout << "[ compare  ] pure CFD, " << ranks << " ranks: max relative difference of P_G, U_G, V_G, W_G "
+              << difference << "\n";
+    EXPECT_LT(difference, 1e-12);
+    EXPECT_EQ(read_csv(dir / "CFD_gas_monitor.csv").rows.size(), read_csv(serial / "CFD_gas_monitor.csv").rows.size());
+    EXPECT_EQ(count_files(dir, "CFD_gas_", ".h5"), count_files(serial, "CFD_gas_", ".h5"));
+    if (ranks == 2) {
+      // The restart at 0.02 s (written by 2 ranks), continued on 1 rank to 0.03 s, against the
+      // serial run continued from its own restart.
+      const RunResult a = run_case(serial, 0, {"RUN_TYPE=RESTART_1", "TSTOP=0.03"});
+      ASSERT_EQ(a.exit_code, 0) << a.output;
+      const RunResult b = run_case(dir, 0, {"RUN_TYPE=RESTART_1", "TSTOP=0.03"});
+      ASSERT_EQ(b.exit_code, 0) << b.output;
+      EXPECT_EQ(last_gas_snapshot(dir).filename(), "CFD_gas_00003.h5");
+      const double continued = gas_difference(last_gas_snapshot(serial), last_gas_snapshot(dir));
+      // The jet still develops between the two snapshots (0.44 measured), so agreement at 0.03 s
+      // says the continuation is right.
+      const double developed = gas_difference(dir / "CFD_gas_00002.h5", dir / "CFD_gas_00003.h5");
+      std::cout << "[ compare  ] pure CFD, restart 2 -> 1 ranks: " << continued << " (change over the continuation "
+                << developed << ")\n";
+      EXPECT_LT(continued, 1e-12);
+      EXPECT_GT(developed, 1e-3);
+    }
+    fs::remove_all(dir);
+  }
+  fs::remove_all(serial);
 }
 
 }  // namespace

@@ -203,3 +203,4 @@ TEST(GasSlabs, PoiseuilleChannelWithCutLinesIsTheSerialSolutionAndTheAnalyticPro
 
 }  // namespace
 }  // namespace tribofix::fluid
+
