@@ -32,7 +32,7 @@ for spec in "serial 0" "np2_nodesj 2 NODESJ=2" "np2_metis 2 DOMAIN_DECOMPOSITION
 done
 
 /usr/bin/python3 - "$work" "$root/bench/results" "$load" <<'PY'
-import json, re, sys, pathlib, platform
+import json, os, re, sys, pathlib, platform
 work, out, load = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), float(sys.argv[3])
 times = dict(line.split() for line in (work / "times.txt").read_text().splitlines())
 def particles(name):
@@ -60,7 +60,8 @@ for name, ranks in (("serial", 1), ("np2_nodesj", 2), ("np2_metis", 2)):
 lines = ["# Parallel DEM strong scaling (bench/dem_mpi_scaling/run.sh)", "",
          f"{n} particles, DTSOLID = {dtsolid:.4E} s. Substep cost: the wall-time difference of runs to 10 ms and to "
          f"2 ms without restarts, over the {steps} substeps between. Whole run: to 2 ms with a restart every 0.5 ms "
-         f"(seeding, start-up and the restart writes included). Load average at the start: {load} on 2 cores "
+         f"(seeding, start-up and the restart writes included). Each time is the fastest of "
+         f"{os.environ.get('REPEATS', '3')} runs. Load average at the start: {load} on 2 cores "
          "(shared machine: MPI waits for a descheduled peer).", "",
          "| run | ranks | ms per substep | speed-up (substeps) | efficiency | whole run s | speed-up (whole run) | imbalance max/mean at the restart writes |",
          "|---|---|---|---|---|---|---|---|"]

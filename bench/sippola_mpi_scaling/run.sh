@@ -43,7 +43,7 @@ for model in "${model_list[@]}"; do
 done
 
 /usr/bin/python3 - "$work" "$root/bench/results" "$load" "$models" "$short" "$long" <<'PY'
-import csv, json, re, sys, pathlib, platform
+import csv, json, os, re, sys, pathlib, platform
 work, out, load = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), float(sys.argv[3])
 models, short, long_ = sys.argv[4].split(","), float(sys.argv[5]), float(sys.argv[6])
 times = dict(line.split() for line in (work / "times.txt").read_text().splitlines())
@@ -84,7 +84,8 @@ for model in models:
 lines = ["# Reduced Sippola column, 1 -> 2 MPI ranks (bench/sippola_mpi_scaling/run.sh)", "",
          f"35 100 particles, 10 x 60 x 10 gas cells (solved in slabs of k, or replicated on every rank in "
          f"np2_metis_replicated), tribocharging on except for NONE. "
-         f"Cost per fluid step (DT = 1e-4 s): wall-time difference of runs to {long_} s and {short} s over "
+         f"Cost per fluid step (DT = 1e-4 s): wall-time difference of runs to {long_} s and {short} s (each the "
+         f"fastest of {os.environ.get('REPEATS', '3')} runs) over "
          f"{steps} fluid steps. Load average at the start: {load} on 2 cores.", "",
          "| model | run | ranks | s per fluid step | speed-up | efficiency | gas solve s per step (rank 0) | "
          "imbalance max/mean over time (start / middle / end) |",
