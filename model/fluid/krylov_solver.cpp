@@ -92,7 +92,7 @@ KrylovSolver::KrylovSolver(const LinearSettings& settings, std::size_t size, con
 
 KrylovSolver::KrylovSolver(const LinearSettings& settings, std::array<int, 3> counts, const SundialsContext& context,
                            const SlabPartition& partition)
-    : settings_(settings), counts_(counts), partition_(&partition) {
+    : settings_(settings), counts_(counts), matrix_counts_(counts), partition_(&partition) {
   const int slab = partition.slab_axis();
   std::size_t plane = 1, total = 1;
   for (int a = 0; a < 3; ++a) {
@@ -239,7 +239,7 @@ void KrylovSolver::apply_preconditioner(const double* r, double* z) const {
 }
 
 LinearSolveStats KrylovSolver::solve(const StencilMatrix& matrix, std::span<double> x, std::span<const double> b) {
-  if ((partition_ ? matrix.counts() == std::array<int, 3>{} : matrix.size() != size_) || x.size() != size_ ||
+  if ((partition_ ? matrix.counts() != matrix_counts_ : matrix.size() != size_) || x.size() != size_ ||
       b.size() != size_)
     throw std::logic_error("KrylovSolver::solve: sizes differ");
   matrix_ = &matrix;

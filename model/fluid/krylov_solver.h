@@ -98,6 +98,7 @@ class KrylovSolver {
   std::size_t size_;
   std::size_t begin_ = 0;             // first row of this solver in the matrix
   std::array<int, 3> counts_{};       // this solver's block of rows (the whole box on one rank)
+  std::array<int, 3> matrix_counts_{};  // several ranks: the whole matrix's box
   const SlabPartition* partition_ = nullptr;
   std::vector<double> halo_;          // several ranks: [ghost layer | x | ghost layer]
   N_Vector x_ = nullptr;

@@ -374,6 +374,28 @@ double gas_difference(const fs::path& a, const fs::path& b) {
   return worst;
 }
 
+// Fewer K layers than ranks: the gas is solved whole on every rank (a log line says so), and
+// the run is the serial one (a closed box, gravity: the hydrostatic state from rest).
+TEST(CfdDemMpi, PureCfdWithFewerLayersThanRanksIsReplicated) {
+  const fs::path serial = pure_cfd_dir("few_serial"), dir = pure_cfd_dir("few_np4");
+  for (const fs::path& d : {serial, dir})
+    std::ofstream(d / "mfix.dat") << "RUN_NAME = 'CFD'\nRUN_TYPE = 'NEW'\nTIME = 0.0  TSTOP = 0.002  DT = 1.0E-4\n"
+                                     "X_MIN = 0.0  X_MAX = 0.01  Y_MIN = 0.0  Y_MAX = 0.01  Z_MIN = 0.0  Z_MAX = 0.01\n"
+                                     "IMAX = 4  JMAX = 4  KMAX = 2\nRO_G0 = 1.2  MU_G0 = 1.8E-5\nMMAX = 0\n"
+                                     "IC_X_W(1) = 0.0  IC_X_E(1) = 0.01  IC_Y_S(1) = 0.0  IC_Y_N(1) = 0.01\n"
+                                     "IC_Z_B(1) = 0.0  IC_Z_T(1) = 0.01  IC_EP_G(1) = 1.0  IC_P_G(1) = 0.0\n"
+                                     "IC_U_G(1) = 0.0  IC_V_G(1) = 0.0  IC_W_G(1) = 0.0\nSPX_DT(1) = 0.001  DT_FAC = 1.0\n";
+  ASSERT_EQ(run_case(serial, 0, {}).exit_code, 0);
+  const RunResult r = run_case(dir, 4, {});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 cell layers along K for 4 ranks"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("gas: replicated on 4 ranks"), std::string::npos) << r.output;
+  EXPECT_EQ(last_gas_snapshot(dir).filename(), last_gas_snapshot(serial).filename());
+  EXPECT_LT(gas_difference(last_gas_snapshot(serial), last_gas_snapshot(dir)), 1e-12);
+  fs::remove_all(serial);
+  fs::remove_all(dir);
+}
+
 TEST(CfdDemMpi, PureCfdRunsInSlabsAsTheSerialRun) {
   const fs::path serial = pure_cfd_dir("serial");
   const RunResult s = run_case(serial, 0, {});
