@@ -15,6 +15,25 @@ grid::CellIndex shifted(grid::CellIndex c, int axis, int by) {
   return c;
 }
 
+// fn(id, index) for the faces [begin, end) of axis, in id order (i fastest), stepping the index
+// instead of decoding every id (CartesianGrid::face_index divides twice per call).
+template <class Fn>
+void for_each_face(const grid::CartesianGrid& g, int axis, std::size_t begin, std::size_t end, Fn&& fn) {
+  if (begin >= end) return;
+  const std::array<int, 3> counts = g.face_counts(axis);
+  grid::CellIndex f = g.face_index(axis, begin);
+  for (std::size_t id = begin; id < end; ++id) {
+    fn(id, f);
+    if (++f.i == counts[0]) {
+      f.i = 0;
+      if (++f.j == counts[1]) {
+        f.j = 0;
+        ++f.k;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 GasSolver::GasSolver(grid::CartesianGrid grid, GasBoundaries boundaries, GasSettings settings)
@@ -191,8 +210,9 @@ void GasSolver::update_mass_fluxes(bool whole) {
       end = sz(last) * plane;
     }
     const double area = grid_.face_area(a);
-    for (std::size_t f = begin; f < end; ++f)
-      m[f] = face_mass_density(a, grid_.face_index(a, f)) * u_[sz(a)][f] * area;
+    const std::vector<double>& u = u_[sz(a)];
+    for_each_face(grid_, a, begin, end,
+                  [&](std::size_t f, const grid::CellIndex& fi) { m[f] = face_mass_density(a, fi) * u[f] * area; });
   }
 }
 
@@ -222,7 +242,7 @@ void GasSolver::assemble_momentum(int axis) {
   StencilMatrix& A = momentum_matrix_[sz(axis)];
   std::vector<double>& b = momentum_rhs_[sz(axis)];
   std::vector<double>& u = u_[sz(axis)];
-  A.clear();
+  A.clear_rows(face_begin_[sz(axis)], face_end_[sz(axis)]);
   const int n = grid_.cells(axis);
   const double volume = grid_.cell_volume();
   const double mu = settings_.viscosity;
@@ -409,7 +429,7 @@ OuterStatus GasSolver::solve_momentum(int axis) {
 
 void GasSolver::solve_pressure_correction() {
   StencilMatrix& A = pressure_matrix_;
-  A.clear();
+  A.clear_rows(cell_begin_, cell_end_);
   std::vector<double>& b = pressure_rhs_;
   const double volume = grid_.cell_volume();
   double residual = 0.0, throughput = 0.0, floor = 0.0;
@@ -473,13 +493,14 @@ void GasSolver::solve_pressure_correction() {
   for (int a = 0; a < grid_.active_axes(); ++a) {
     const int n = grid_.cells(a);
     std::vector<double>& u = u_[sz(a)];
-    for (std::size_t f = 0; f < u.size(); ++f) {
-      if (fixed_[sz(a)][f]) continue;
-      const grid::CellIndex fi = grid_.face_index(a, f);
+    const std::vector<char>& fixed = fixed_[sz(a)];
+    const std::vector<double>& d = d_coefficient_[sz(a)];
+    for_each_face(grid_, a, 0, u.size(), [&](std::size_t f, const grid::CellIndex& fi) {
+      if (fixed[f]) return;
       const double below = fi[a] > 0 ? pc[grid_.cell(shifted(fi, a, -1))] : 0.0;
       const double above = fi[a] < n ? pc[grid_.cell(fi)] : 0.0;
-      u[f] += d_coefficient_[sz(a)][f] * (below - above);
-    }
+      u[f] += d[f] * (below - above);
+    });
   }
 }
 

@@ -26,6 +26,12 @@ class StencilMatrix {
     std::fill(diagonal_.begin(), diagonal_.end(), 0.0);
     for (auto& c : neighbour_) std::fill(c.begin(), c.end(), 0.0);
   }
+  // Zeros the rows [begin, end) only (a rank's slab; the other rows are never assembled there).
+  void clear_rows(std::size_t begin, std::size_t end) {
+    std::fill(diagonal_.begin() + static_cast<std::ptrdiff_t>(begin), diagonal_.begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+    for (auto& c : neighbour_)
+      std::fill(c.begin() + static_cast<std::ptrdiff_t>(begin), c.begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+  }
   std::size_t size() const { return static_cast<std::size_t>(counts_[0]) * counts_[1] * counts_[2]; }
   const std::array<int, 3>& counts() const { return counts_; }
   // Row offset of one step along axis.
