@@ -593,12 +593,6 @@ void DemParallel::gather(const des::ParticleStore& store, des::ParticleStore& in
   into.set_next_id(next);
 }
 
-std::vector<PairHistory> DemParallel::gather_history(const des::DemSolver& solver) const {
-  std::vector<std::vector<double>> outgoing(static_cast<std::size_t>(size_));
-  for (const PairHistory& h : local_history(const_cast<des::DemSolver&>(solver), true)) pack(h, outgoing[0]);
-  return unpack(alltoallv(comm_, outgoing));
-}
-
 std::vector<PairHistory> DemParallel::restart_history(const des::DemSolver& solver) const {
   std::vector<std::array<std::size_t, 2>> rows;
   const std::vector<PairHistory> all = local_history(const_cast<des::DemSolver&>(solver), true, &rows);

@@ -115,9 +115,6 @@ class DemParallel {
   // Collective: the owned particles of every rank gathered into `into` on rank 0 (others: untouched),
   // with next_id the maximum over the ranks.
   void gather(const des::ParticleStore& store, des::ParticleStore& into) const;
-  // Collective: the contact history of every pair with an owned particle, on rank 0 (one entry
-  // per pair).
-  std::vector<PairHistory> gather_history(const des::DemSolver& solver) const;
   // The contact history this rank writes into a collective restart (pair_history_io.h): every
   // pair with an owned particle, each pair on one rank only (both owned: here; an owned and a
   // ghost: on the rank that owns the lower id). Not collective.
