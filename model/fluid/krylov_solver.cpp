@@ -16,10 +16,7 @@ namespace {
 // The Krylov solvers' inner products with four partial sums: SUNDIALS' serial N_VDotProd is one
 // dependent chain of additions (latency-bound, it took 16-22 % of a gas step by perf, more than the
 // matrix products). Results differ from it by round-off only.
-realtype dot_product(N_Vector x, N_Vector y) {
-  const sunindextype n = N_VGetLength_Serial(x);
-  const realtype* a = N_VGetArrayPointer(x);
-  const realtype* b = N_VGetArrayPointer(y);
+double local_dot(const realtype* a, const realtype* b, sunindextype n) {
   realtype s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
   sunindextype i = 0;
   for (; i + 4 <= n; i += 4) {
@@ -32,23 +29,15 @@ realtype dot_product(N_Vector x, N_Vector y) {
   return (s0 + s1) + (s2 + s3);
 }
 
-// Several ranks: the same local sum, then the parts added in rank order on every rank (one
+realtype dot_product(N_Vector x, N_Vector y) {
+  return local_dot(N_VGetArrayPointer(x), N_VGetArrayPointer(y), N_VGetLength_Serial(x));
+}
+
+// Several ranks: the local sum, then the parts added in rank order on every rank (one
 // MPI_Allgather of a double, the cost of the MPI_Allreduce that NVECTOR_PARALLEL would make, but
 // the same bits on every rank whatever the MPI library's reduction order).
 realtype dot_product_parallel(N_Vector x, N_Vector y) {
-  const sunindextype n = N_VGetLocalLength_Parallel(x);
-  const realtype* a = N_VGetArrayPointer(x);
-  const realtype* b = N_VGetArrayPointer(y);
-  realtype s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  sunindextype i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
-  }
-  for (; i < n; ++i) s0 += a[i] * b[i];
-  double local = (s0 + s1) + (s2 + s3);
+  double local = local_dot(N_VGetArrayPointer(x), N_VGetArrayPointer(y), N_VGetLocalLength_Parallel(x));
   MPI_Comm comm = NV_COMM_P(x);
   int ranks = 1;
   MPI_Comm_size(comm, &ranks);

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -61,6 +63,28 @@ inline int advance(fluid::GasSolver& solver, double dt, int steps) {
     solver.accept_step();
   }
   return iterations;
+}
+
+// Plane Poiseuille flow of a 2-D channel between no-slip walls at y = 0 and y = height, driven by
+// dp between a PI and a PO face `length` apart. MFIX holds BC_P_G in the ghost cells, half a cell
+// beyond the faces, so the drop acts over length + dx. Returns u_max of the exact profile and the
+// largest |u - u_exact| / u_max over the U faces inside the channel.
+struct PoiseuilleError {
+  double u_max = 0.0;
+  double worst = 0.0;
+};
+inline PoiseuilleError poiseuille_error(const fluid::GasSolver& s, double dp, double length, double height, double mu) {
+  const grid::CartesianGrid& g = s.grid();
+  const double gradient = dp / (length + g.spacing(0));
+  PoiseuilleError e;
+  e.u_max = gradient * height * height / (8.0 * mu);
+  for (int i = 1; i < g.cells(0); ++i)
+    for (int j = 0; j < g.cells(1); ++j) {
+      const double y = g.centre(1, j);
+      const double exact = gradient / (2.0 * mu) * y * (height - y);
+      e.worst = std::max(e.worst, std::fabs(s.face_velocity(0, g.face(0, i, j, 0)) - exact) / e.u_max);
+    }
+  return e;
 }
 
 }  // namespace tribofix::testing

@@ -38,14 +38,8 @@ TEST(GasChannel, PoiseuilleProfileWithin1PercentAt20Cells) {
   ASSERT_GT(advance(s, 1e-2, 40), 0);
   const auto& g = s.grid();
   const double gradient = dp / (kLength + g.spacing(0));
-  const double u_max = gradient * kHeight * kHeight / (8.0 * kViscosity);
-  double worst = 0.0;
-  for (int i = 1; i < g.cells(0); ++i)
-    for (int j = 0; j < g.cells(1); ++j) {
-      const double y = g.centre(1, j);
-      const double exact = gradient / (2.0 * kViscosity) * y * (kHeight - y);
-      worst = std::max(worst, std::fabs(s.face_velocity(0, g.face(0, i, j, 0)) - exact) / u_max);
-    }
+  const tribofix::testing::PoiseuilleError error = tribofix::testing::poiseuille_error(s, dp, kLength, kHeight, kViscosity);
+  const double u_max = error.u_max, worst = error.worst;
   RecordProperty("max_error_over_umax", std::to_string(worst));
   std::printf("Poiseuille (PI/PO, 20 cells): u_max %.6e m/s, max |u - u_exact| / u_max = %.3e\n", u_max, worst);
   EXPECT_LT(worst, 0.01);

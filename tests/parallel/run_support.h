@@ -3,6 +3,7 @@
 // its text and HDF5 outputs. The including target defines TRIBOFIX_EXE and TRIBOFIX_MPIEXEC.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -121,6 +122,22 @@ inline SnapshotParticles read_snapshot_by_id(const std::filesystem::path& file,
     for (const auto& [name, values] : columns) p.extra[name].push_back(values[k]);
   }
   return p;
+}
+
+// The exact part of every comparison with the serial run: the same particles (count, ids in
+// order, the total mass summed in id order) at the same time. After it, the caller returns on
+// ::testing::Test::HasFatalFailure() (an empty snapshot or another count) before it indexes.
+inline void expect_same_particles(const SnapshotParticles& a, const SnapshotParticles& b, const std::string& what) {
+  ASSERT_FALSE(a.id.empty()) << what;
+  ASSERT_EQ(a.id.size(), b.id.size()) << what << ": particle count";
+  EXPECT_EQ(a.id, b.id) << what << ": ids";
+  EXPECT_DOUBLE_EQ(a.time, b.time) << what;
+  double mass_a = 0.0, mass_b = 0.0;
+  for (std::size_t i = 0; i < a.mass.size(); ++i) {
+    mass_a += a.mass[i];
+    mass_b += b.mass[i];
+  }
+  EXPECT_EQ(mass_a, mass_b) << what << ": total mass (summed in id order)";
 }
 
 // A restart file's particle section as the restart tests check it (docs/parallel.md "The DEM on N

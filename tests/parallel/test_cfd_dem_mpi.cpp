@@ -111,16 +111,8 @@ std::size_t count_files(const fs::path& dir, const std::string& prefix, const st
 // Exact count, ids, mass and time; positions, velocities and the gas pressure within the
 // tolerances (exactly equal when `exact`). Prints what it got.
 void expect_same(const State& a, const State& b, const std::string& what, bool exact = false) {
-  ASSERT_FALSE(a.id.empty()) << what;
-  ASSERT_EQ(a.id.size(), b.id.size()) << what << ": particle count";
-  EXPECT_EQ(a.id, b.id) << what << ": ids";
-  EXPECT_DOUBLE_EQ(a.time, b.time) << what;
-  double mass_a = 0.0, mass_b = 0.0;
-  for (std::size_t i = 0; i < a.mass.size(); ++i) {
-    mass_a += a.mass[i];
-    mass_b += b.mass[i];
-  }
-  EXPECT_EQ(mass_a, mass_b) << what << ": total mass (summed in id order)";
+  runs::expect_same_particles(a, b, what);
+  if (::testing::Test::HasFatalFailure()) return;
   double dx = 0.0, dv = 0.0, dp = 0.0;
   for (std::size_t i = 0; i < a.position.size(); ++i) {
     dx = std::max(dx, std::abs(a.position[i] - b.position[i]));

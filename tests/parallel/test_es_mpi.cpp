@@ -109,16 +109,8 @@ double sum_abs(const std::vector<double>& v) {
 }
 
 void expect_same(const State& a, const State& b, const std::string& what, const Tolerance& tolerance) {
-  ASSERT_FALSE(a.id.empty()) << what;
-  ASSERT_EQ(a.id.size(), b.id.size()) << what << ": particle count";
-  EXPECT_EQ(a.id, b.id) << what << ": ids";
-  EXPECT_DOUBLE_EQ(a.time, b.time) << what;
-  double mass_a = 0.0, mass_b = 0.0;
-  for (std::size_t i = 0; i < a.mass.size(); ++i) {
-    mass_a += a.mass[i];
-    mass_b += b.mass[i];
-  }
-  EXPECT_EQ(mass_a, mass_b) << what << ": total mass (summed in id order)";
+  runs::expect_same_particles(a, b, what);
+  if (::testing::Test::HasFatalFailure()) return;
   double dx = 0.0, dv = 0.0, dq = 0.0, q_max = 0.0;
   for (std::size_t i = 0; i < a.position.size(); ++i) {
     dx = std::max(dx, std::abs(a.position[i] - b.position[i]));
@@ -203,44 +195,49 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"dipole_lr_np2_metis", "DIPOLE_LR", 2, {"DOMAIN_DECOMPOSITION=METIS"}}),
     [](const ::testing::TestParamInfo<Case>& param) { return std::string(param.param.name); });
 
-// A restart written by 2 ranks (particles and contact history collectively by every rank; wall
-// charge and the modules' state, the DIPOLE_LR cell field and refresh clocks, by rank 0),
-// continued on 1 rank, ends where the uninterrupted
-// 2-rank run ends.
-TEST(EsMpiRestart, TwoRanksContinueOnOne) {
-  const fs::path whole = fresh_dir("restart_whole");
-  const fs::path split = fresh_dir("restart_split");
-  const RunResult a = run_case(whole, 2, with_model("DIPOLE_LR", {}));
-  ASSERT_EQ(a.exit_code, 0) << a.output;
+// The uninterrupted 2-rank DIPOLE_LR run both restart tests end against, once per process.
+const fs::path& whole_two_rank_run() {
+  struct Reference {
+    fs::path dir = fresh_dir("restart_whole");
+    Reference() {
+      const RunResult r = run_case(dir, 2, with_model("DIPOLE_LR", {}));
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+    }
+    ~Reference() { fs::remove_all(dir); }
+  };
+  static const Reference reference;
+  return reference.dir;
+}
+
+// A restart written collectively by 2 ranks at 10 ms, continued on `ranks` (0: serially) with
+// `overrides`, ends where the uninterrupted 2-rank run ends.
+void expect_restart_continues(const std::string& name, int ranks, std::vector<std::string> overrides) {
+  const fs::path& whole = whole_two_rank_run();
+  const fs::path split = fresh_dir(name);
   const RunResult first = run_case(split, 2, with_model("DIPOLE_LR", {"TSTOP=0.01"}));
   ASSERT_EQ(first.exit_code, 0) << first.output;
   EXPECT_EQ(runs::collective_restart_problems(split, "BED", 2), "");  // every rank wrote its particles
   ASSERT_TRUE(fs::exists(split / "BED_RES.h5"));
-  const RunResult second = run_case(split, 0, with_model("DIPOLE_LR", {"RUN_TYPE=RESTART_1"}));
+  overrides.insert(overrides.begin(), "RUN_TYPE=RESTART_1");
+  const RunResult second = run_case(split, ranks, with_model("DIPOLE_LR", overrides));
   ASSERT_EQ(second.exit_code, 0) << second.output;
-  expect_same(read_state(whole), read_state(split), "restart 2 -> 1 ranks", kFarField);
-  fs::remove_all(whole);
+  expect_same(read_state(whole), read_state(split), "restart 2 -> " + std::to_string(std::max(ranks, 1)) + " ranks",
+              kFarField);
+  // The final restart of a continuation on several ranks is collective too.
+  if (ranks > 1) {
+    EXPECT_EQ(runs::collective_restart_problems(split, "BED", ranks), "");
+  }
   fs::remove_all(split);
 }
 
+// A restart written by 2 ranks (particles and contact history collectively by every rank; wall
+// charge and the modules' state, the DIPOLE_LR cell field and refresh clocks, by rank 0),
+// continued on 1 rank, ends where the uninterrupted 2-rank run ends.
+TEST(EsMpiRestart, TwoRanksContinueOnOne) { expect_restart_continues("restart_split", 0, {}); }
+
 // The same 2-rank restart file continued on 4 ranks (every rank reads the wall charge and the
 // modules' state; the merged field and the reductions must stay consistent there too).
-TEST(EsMpiRestart, TwoRanksContinueOnFour) {
-  const fs::path whole = fresh_dir("restart4_whole");
-  const fs::path split = fresh_dir("restart4_split");
-  const RunResult a = run_case(whole, 2, with_model("DIPOLE_LR", {}));
-  ASSERT_EQ(a.exit_code, 0) << a.output;
-  const RunResult first = run_case(split, 2, with_model("DIPOLE_LR", {"TSTOP=0.01"}));
-  ASSERT_EQ(first.exit_code, 0) << first.output;
-  EXPECT_EQ(runs::collective_restart_problems(split, "BED", 2), "");  // every rank wrote its particles
-  const RunResult second =
-      run_case(split, 4, with_model("DIPOLE_LR", {"RUN_TYPE=RESTART_1", "NODESI=2", "NODESJ=2"}));
-  ASSERT_EQ(second.exit_code, 0) << second.output;
-  expect_same(read_state(whole), read_state(split), "restart 2 -> 4 ranks", kFarField);
-  EXPECT_EQ(runs::collective_restart_problems(split, "BED", 4), "");  // the final restart, by 4 ranks
-  fs::remove_all(whole);
-  fs::remove_all(split);
-}
+TEST(EsMpiRestart, TwoRanksContinueOnFour) { expect_restart_continues("restart4_split", 4, {"NODESI=2", "NODESJ=2"}); }
 
 // One material, walls of the same work function, no initial charge: nothing drives a transfer,
 // so every particle and wall cell stays exactly neutral at 2 ranks (a transfer counted on one

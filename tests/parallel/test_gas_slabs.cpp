@@ -178,18 +178,7 @@ TEST(GasSlabs, PoiseuilleChannelWithCutLinesIsTheSerialSolutionAndTheAnalyticPro
   distribute(*sliced->solver);
   const int a = advance(*serial->solver, 2e-2, 4), b = advance(*sliced->solver, 2e-2, 4);
   ASSERT_TRUE(everywhere(a > 0 && b > 0));
-  const GasSolver& s = *sliced->solver;
-  const grid::CartesianGrid& g = s.grid();
-  const double dp = 4.0, length = 0.05, height = 0.01, mu = 0.01;
-  const double gradient = dp / (length + g.spacing(0));
-  const double u_max = gradient * height * height / (8.0 * mu);
-  double worst = 0.0;
-  for (int i = 1; i < g.cells(0); ++i)
-    for (int j = 0; j < g.cells(1); ++j) {
-      const double y = g.centre(1, j);
-      const double exact = gradient / (2.0 * mu) * y * (height - y);
-      worst = std::max(worst, std::fabs(s.face_velocity(0, g.face(0, i, j, 0)) - exact) / u_max);
-    }
+  const double worst = testing::poiseuille_error(*sliced->solver, 4.0, 0.05, 0.01, 0.01).worst;
   const std::vector<double> x = fields_of(*serial->solver), y = fields_of(*sliced->solver);
   const double difference = relative_difference(x, y);
   if (world_rank() == 0)
