@@ -8,38 +8,11 @@
 #include "des/io/particle_restart.h"
 #include "model/io/restart_section.h"
 #include "model/parallel/mpi_util.h"
+#include "model/parallel/parallel_particle_io.h"
 
 namespace tribofix::parallel {
 namespace h5 = des::io::h5;
 using tribofix::io::RestartError;
-
-namespace {
-
-// A (total, width) dataset; this rank's rows [start, start + n) from data (n x width, row-major),
-// written collectively (a rank without rows selects none and still takes part).
-void write_rows(hid_t group, const char* name, hid_t type, const void* data, hsize_t total, hsize_t start, hsize_t n,
-                hsize_t width, hid_t dxpl) {
-  const hsize_t dims[2] = {total, width};
-  h5::Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
-  h5::Handle dataset(H5Dcreate2(group, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  if (!space.ok() || !dataset.ok()) throw RestartError(std::string("cannot create the contact history dataset '") + name + "'");
-  if (total == 0) return;
-  const hsize_t mdims[2] = {std::max<hsize_t>(n, 1), width};
-  h5::Handle memory(H5Screate_simple(2, mdims, nullptr), H5Sclose);
-  if (n == 0) {
-    H5Sselect_none(space.get());
-    H5Sselect_none(memory.get());
-  } else {
-    const hsize_t offset[2] = {start, 0}, count[2] = {n, width};
-    if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, offset, nullptr, count, nullptr) < 0)
-      throw RestartError(std::string("cannot select the rows of the contact history dataset '") + name + "'");
-  }
-  static const double dummy[3] = {0.0, 0.0, 0.0};  // a valid pointer for a rank with no rows
-  if (H5Dwrite(dataset.get(), type, memory.get(), space.get(), dxpl, n > 0 ? data : dummy) < 0)
-    throw RestartError(std::string("cannot write the contact history dataset '") + name + "' (disk full?)");
-}
-
-}  // namespace
 
 void write_pair_history_collective(MPI_Comm comm, hid_t group, const std::vector<PairHistory>& mine) {
   const auto local = static_cast<std::int64_t>(mine.size());
@@ -62,10 +35,10 @@ void write_pair_history_collective(MPI_Comm comm, hid_t group, const std::vector
   try {
     h5::write_attribute(group, "layout", std::string(kPairHistoryLayout));
     h5::write_attribute(group, "entries", total);
-    write_rows(group, "ids", H5T_NATIVE_INT64, ids.data(), t, s, n, 2, dxpl.get());
-    write_rows(group, "spring", H5T_NATIVE_DOUBLE, spring.data(), t, s, n, 3, dxpl.get());
-    write_rows(group, "state", H5T_NATIVE_DOUBLE, state.data(), t, s, n, 2, dxpl.get());
-  } catch (const h5::Error& e) {
+    write_rows_collective(group, "ids", H5T_NATIVE_INT64, ids.data(), t, s, n, 2, dxpl.get());
+    write_rows_collective(group, "spring", H5T_NATIVE_DOUBLE, spring.data(), t, s, n, 3, dxpl.get());
+    write_rows_collective(group, "state", H5T_NATIVE_DOUBLE, state.data(), t, s, n, 2, dxpl.get());
+  } catch (const std::exception& e) {  // h5::Error and the row writer's std::runtime_error
     throw RestartError(std::string("parallel contact history write: ") + e.what());
   }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 #include "des/io/h5_util.h"
@@ -226,6 +227,30 @@ void read_particle_file_to_owners(MPI_Comm comm, const std::filesystem::path& pa
                                   const std::string& group) {
   read_particle_file(comm, path, store, group);
   migrate_particles(comm, map, grid, store);
+}
+
+void write_rows_collective(hid_t parent, const std::string& name, hid_t type, const void* data, hsize_t total,
+                           hsize_t start, hsize_t n, hsize_t width, hid_t dxpl) {
+  const int rank = width == 1 ? 1 : 2;
+  const hsize_t dims[2] = {total, width};
+  h5::Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+  h5::Handle dataset(H5Dcreate2(parent, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     H5Dclose);
+  if (!space.ok() || !dataset.ok()) throw std::runtime_error("cannot create the dataset '" + name + "'");
+  if (total == 0) return;
+  const hsize_t mdims[2] = {std::max<hsize_t>(n, 1), width};
+  h5::Handle memory(H5Screate_simple(rank, mdims, nullptr), H5Sclose);
+  if (n == 0) {
+    H5Sselect_none(space.get());
+    H5Sselect_none(memory.get());
+  } else {
+    const hsize_t offset[2] = {start, 0}, count[2] = {n, width};
+    if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, offset, nullptr, count, nullptr) < 0)
+      throw std::runtime_error("cannot select the rows of '" + name + "'");
+  }
+  static const double dummy[3] = {0.0, 0.0, 0.0};  // a valid pointer for a rank with no rows
+  if (H5Dwrite(dataset.get(), type, memory.get(), space.get(), dxpl, n > 0 ? data : dummy) < 0)
+    throw std::runtime_error("cannot write the dataset '" + name + "' (disk full?)");
 }
 
 }  // namespace tribofix::parallel

@@ -37,6 +37,13 @@ des::io::h5::Handle open_collective_file(MPI_Comm comm, const std::filesystem::p
 // a caller that opens a file itself (model/run/collective_restart.cpp reopens rank 0's file).
 des::io::h5::Handle collective_file_access(MPI_Comm comm);
 
+// One dataset `name` of total x width values under `parent` (width 1: a 1-D column; else 2-D
+// rows), this rank's rows [start, start + n) from data (n x width, row-major), written with the
+// transfer list dxpl (collective: a rank without rows selects none and still takes part).
+// Throws std::runtime_error naming the dataset.
+void write_rows_collective(hid_t parent, const std::string& name, hid_t type, const void* data, hsize_t total,
+                           hsize_t start, hsize_t n, hsize_t width, hid_t dxpl);
+
 // Collective, into an open group of a file opened with an MPI-IO file access list. Throws
 // tribofix::io::RestartError naming the dataset on an HDF5 failure.
 void write_particles_collective(MPI_Comm comm, hid_t group, const des::ParticleStore& store, std::size_t owned);

@@ -14,36 +14,6 @@
 namespace tribofix::parallel {
 namespace h5 = des::io::h5;
 
-namespace {
-
-// One dataset of total x width values (width 1: a column; 3: a vector), this rank's rows
-// [start, start + n) from data (n x width, row-major), written collectively.
-void write_rows(hid_t root, const std::string& name, hid_t type, const void* data, hsize_t total, hsize_t start,
-                hsize_t n, hsize_t width, hid_t dxpl) {
-  const int rank = width == 1 ? 1 : 2;
-  const hsize_t dims[2] = {total, width};
-  h5::Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
-  h5::Handle dataset(H5Dcreate2(root, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                     H5Dclose);
-  if (!space.ok() || !dataset.ok()) throw std::runtime_error("cannot create the dataset '" + name + "'");
-  if (total == 0) return;
-  const hsize_t mdims[2] = {std::max<hsize_t>(n, 1), width};
-  h5::Handle memory(H5Screate_simple(rank, mdims, nullptr), H5Sclose);
-  if (n == 0) {
-    H5Sselect_none(space.get());
-    H5Sselect_none(memory.get());
-  } else {
-    const hsize_t offset[2] = {start, 0}, count[2] = {n, width};
-    if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, offset, nullptr, count, nullptr) < 0)
-      throw std::runtime_error("cannot select the rows of '" + name + "'");
-  }
-  static const double dummy[3] = {0.0, 0.0, 0.0};  // a valid pointer for a rank with no rows
-  if (H5Dwrite(dataset.get(), type, memory.get(), space.get(), dxpl, n > 0 ? data : dummy) < 0)
-    throw std::runtime_error("cannot write the dataset '" + name + "' (disk full?)");
-}
-
-}  // namespace
-
 des::io::SnapshotRecord write_snapshot_collective(MPI_Comm comm, const std::filesystem::path& path,
                                                   const des::ParticleStore& store, std::size_t owned, double time,
                                                   long nstep, const std::string& run_name,
@@ -80,17 +50,17 @@ des::io::SnapshotRecord write_snapshot_collective(MPI_Comm comm, const std::file
     for (const des::io::SnapshotColumns& p : planned) {
       const std::string& name = p.dataset.name;
       if (p.dataset.integer) {
-        write_rows(root, name, H5T_NATIVE_INT64, store.integer(static_cast<des::Int>(p.indices[0])), count, start, n,
-                   1, dxpl.get());
+        write_rows_collective(root, name, H5T_NATIVE_INT64, store.integer(static_cast<des::Int>(p.indices[0])), count,
+                              start, n, 1, dxpl.get());
       } else if (p.indices.size() == 1) {
-        write_rows(root, name, H5T_NATIVE_DOUBLE, store.column(p.indices[0]), count, start, n, 1, dxpl.get());
+        write_rows_collective(root, name, H5T_NATIVE_DOUBLE, store.column(p.indices[0]), count, start, n, 1, dxpl.get());
       } else {
         scratch.resize(3 * owned);
         for (std::size_t k = 0; k < 3; ++k) {
           const double* column = store.column(p.indices[k]);
           for (std::size_t i = 0; i < owned; ++i) scratch[3 * i + k] = column[i];
         }
-        write_rows(root, name, H5T_NATIVE_DOUBLE, scratch.data(), count, start, n, 3, dxpl.get());
+        write_rows_collective(root, name, H5T_NATIVE_DOUBLE, scratch.data(), count, start, n, 3, dxpl.get());
       }
       h5::Handle dataset(H5Dopen2(root, name.c_str(), H5P_DEFAULT), H5Dclose);
       h5::write_attribute(dataset.get(), "columns", des::io::join_snapshot_lines(p.dataset.columns));
@@ -101,8 +71,8 @@ des::io::SnapshotRecord write_snapshot_collective(MPI_Comm comm, const std::file
     h5::Handle xdmf = h5::create_group(root, des::io::kSnapshotXdmfGroup);
     std::vector<std::int64_t> vertices(owned);
     for (std::size_t i = 0; i < owned; ++i) vertices[i] = offset + static_cast<std::int64_t>(i);
-    write_rows(xdmf.get(), des::io::kSnapshotVertices, H5T_NATIVE_INT64, vertices.data(), count, start, n, 1,
-               dxpl.get());
+    write_rows_collective(xdmf.get(), des::io::kSnapshotVertices, H5T_NATIVE_INT64, vertices.data(), count, start, n,
+                          1, dxpl.get());
     // The gas is the same on every rank: every rank makes the same calls with the same values.
     if (grid)
       if (const std::optional<des::io::GridSnapshot> g = grid()) des::io::write_snapshot_grid(root, *g, record);
