@@ -309,22 +309,39 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after
       max_ratio_step_ = max_ratio;  // the walls of the block compare against the pairs' maximum
       max_ratio_ids_[0] = max_ids[0];
       max_ratio_ids_[1] = max_ids[1];
-      wall_forces(b0, b1, dt, false);
+      wall_forces(b0, std::max(b0, std::min(b1, copy_rows_)), dt, false);  // a copy's walls are its owner's
       max_ratio = max_ratio_step_;
       max_ids[0] = max_ratio_ids_[0];
       max_ids[1] = max_ratio_ids_[1];
+      // Rows from deferred_rows_ on wait for the reactions of other ranks (finish_deferred).
+      const std::size_t e = std::max(b0, std::min(b1, deferred_rows_));
       if (clear_after)
-        update->apply_and_clear(b0, b1);
+        update->apply_and_clear(b0, e);
       else
-        update->apply(b0, b1);
-      block_ok_ = inside_and_finite(b0, std::min(b1, std::max(b0, checked_rows_)), dt) && block_ok_;
-      if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b0, b1);
+        update->apply(b0, e);
+      block_ok_ = inside_and_finite(b0, std::max(b0, std::min(e, checked_rows_)), dt) && block_ok_;
+      if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b0, e);
     }
   }
   max_ratio_step_ = max_ratio;
   max_ratio_ids_[0] = max_ids[0];
   max_ratio_ids_[1] = max_ids[1];
   stats_.contacts += contacts;
+}
+
+void DemSolver::finish_deferred(const PostForceUpdate& update, bool clear_after, double h) {
+  const std::size_t n = particles_.size();
+  const std::size_t b = std::min(deferred_rows_, n), e = std::min(copy_rows_, n);
+  if (clear_after) {
+    update.apply_and_clear(b, e);
+    // The copies' accumulators were sent: zero them too, as the next substep expects.
+    for (Real c : {Real::FX, Real::FY, Real::FZ, Real::TX, Real::TY, Real::TZ})
+      std::fill(particles_.real(c) + e, particles_.real(c) + n, 0.0);
+  } else {
+    update.apply(b, e);
+  }
+  block_ok_ = inside_and_finite(b, std::max(b, std::min(e, checked_rows_)), h) && block_ok_;
+  if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b, e);
 }
 
 void DemSolver::pair_sweep(double dt, bool events, const PostForceUpdate* update, bool clear_after) {
@@ -464,7 +481,7 @@ void DemSolver::compute_forces(double dt, bool deliver_events) {
   events_.clear();
   pair_sweep(dt, deliver_events, nullptr, false);
   forces_zero_ = false;
-  wall_forces(0, n, dt, deliver_events);
+  wall_forces(0, std::min(n, copy_rows_), dt, deliver_events);  // a copy's walls are its owner's
 }
 
 // True when every particle of [begin, end) is inside the box with a finite position and velocity
@@ -643,13 +660,19 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
       const PostForceUpdate update(particles_, settings_.integrator, h, gravity, first_ab2_step_);
       const bool clear = clear_forces && s + 1 < substeps;
       pair_sweep(h, false, &update, clear);
+      if (has_copy_rows()) {
+        if (!hooks.exchange_pair_forces()) return false;
+        finish_deferred(update, clear, h);
+      }
       forces_zero_ = clear;
       if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
     } else {
       compute_forces(h, events);
       if (events && !events_.empty() && !hooks.contact_events(events_)) return false;
+      if (has_copy_rows() && !hooks.exchange_pair_forces()) return false;
       if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
-      PostForceUpdate(particles_, settings_.integrator, h, gravity, first_ab2_step_).apply(0, particles_.size());
+      PostForceUpdate(particles_, settings_.integrator, h, gravity, first_ab2_step_)
+          .apply(0, std::min(particles_.size(), copy_rows_));  // copies: their owners integrate them
     }
     first_ab2_step_ = false;
     time += h;

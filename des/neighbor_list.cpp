@@ -294,6 +294,14 @@ void NeighborList::build_pairs(const ParticleStore& store) {
     // Partners in increasing index (already so in cell order).
     auto first = partners_.begin() + static_cast<std::ptrdiff_t>(row);
     if (!in_cell_order && !std::is_sorted(first, partners_.end())) std::sort(first, partners_.end());
+    if (lower_id_only_) {
+      // Copies sit after the own rows: the pairs with a copy of a lower id are the other rank's.
+      const std::int64_t id_i = ids_[i];
+      const std::size_t own = paired_rows_;
+      partners_.erase(std::remove_if(first, partners_.end(),
+                                     [&](std::uint32_t j) { return j >= own && ids_[j] < id_i; }),
+                      partners_.end());
+    }
     if (partners_.size() >= std::numeric_limits<std::uint32_t>::max())
       throw std::length_error("NeighborList: more than 2^32 - 1 pairs");
     offsets_[i + 1] = static_cast<std::uint32_t>(partners_.size());

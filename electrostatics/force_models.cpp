@@ -178,17 +178,22 @@ class ElectrostaticForces final : public usr::Module {
     // one reduction (the far-field refresh is collective, and a pair's forces must be fresh on
     // both of its ranks at once).
     bool parallel = tfx_rank_count(ctx) > 1, lr_moved = false, sr_moved = false;
+    bool charged = true;  // some particle of the run carries a charge (one rank: evaluate() looks)
     if (parallel) {
       const std::size_t owned = tfx_owned_particle_count(ctx);
-      double moved[2] = {far && lr_done_ && since_refresh_ < s_.lr_interval &&
+      // The third: whether any owned particle is charged, so that every rank skips a neutral
+      // bed's evaluation alike (the evaluation is collective: tfx_particle_reverse_add).
+      double moved[3] = {far && lr_done_ && since_refresh_ < s_.lr_interval &&
                                  moved_beyond(column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_, owned)
                              ? 1.0 : 0.0,
                          sr_done_ && since_evaluation_ < s_.interval &&
                                  moved_beyond(column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_, owned)
-                             ? 1.0 : 0.0};
-      tfx_allreduce_max(ctx, moved, 2);
+                             ? 1.0 : 0.0,
+                         std::any_of(v.q, v.q + owned, [](double q) { return q != 0.0; }) ? 1.0 : 0.0};
+      tfx_allreduce_max(ctx, moved, 3);
       lr_moved = moved[0] != 0.0;
       sr_moved = moved[1] != 0.0;
+      charged = moved[2] != 0.0;
     }
     if (far && (!lr_done_ || since_refresh_ >= s_.lr_interval ||
                 (parallel ? lr_moved : moved_beyond(column_set(ctx, kRefreshedAtColumns), v, refresh_beyond2_, v.n)))) {
@@ -201,7 +206,7 @@ class ElectrostaticForces final : public usr::Module {
     }
     if (!sr_done_ || refreshed || since_evaluation_ >= s_.interval ||
         (parallel ? sr_moved : moved_beyond(column_set(ctx, kEvaluatedAtColumns), v, evaluate_beyond2_, v.n))) {
-      evaluate(ctx, v);
+      evaluate(ctx, v, charged);
       if (!warned_flying_) warn_if_flying(ctx, v);
       remember_positions(ctx, kEvaluatedAtColumns, v);
       sr_done_ = true;
@@ -278,49 +283,74 @@ class ElectrostaticForces final : public usr::Module {
   }
 
   // Short-range pair forces (+ wall images) into the es_sr columns, and for DIPOLE_LR the far
-  // field applied at the particles' current positions into es_lr.
-  void evaluate(tfx_context* ctx, View& v) {
+  // field applied at the particles' current positions into es_lr. Several ranks: collective
+  // (the reactions on the ghosts go to their owners); charged: whether any particle of the run
+  // is (the same answer on every rank).
+  void evaluate(tfx_context* ctx, View& v, bool charged) {
     for (std::size_t a = 0; a < 3; ++a) std::fill_n(v.sr[a], v.n, 0.0);
     // A neutral bed (a charging run's start) feels nothing: no pair list, no sweep.
-    if (std::none_of(v.q, v.q + v.n, [](double q) { return q != 0.0; })) {
+    if (!charged || std::none_of(v.q, v.q + v.n, [](double q) { return q != 0.0; })) {
       if (has_far_field())
         for (std::size_t a = 0; a < 3; ++a) std::fill_n(v.lr[a], v.n, 0.0);
+      // A neutral rank still meets the charged ones' message (with the same columns).
+      if (charged) reverse_add(ctx, s_.model == Model::DipoleLongRange && s_.lr_exclude_sr);
       return;
     }
     prepare_particles(v);
     const bool far = s_.model == Model::DipoleLongRange;
     const bool correct = far && s_.lr_exclude_sr;
+    // Several ranks: rows [owned, n) are ghosts. Their far field is their owners' business
+    // (0 here: only the pair corrections below are collected on them).
+    const std::size_t owned = tfx_owned_particle_count(ctx);
     if (far) {
       cell_.resize(v.n);
       for (std::size_t i = 0; i < v.n; ++i) {
         const double xi[3] = {v.x[0][i], v.x[1][i], v.x[2][i]};
         cell_[i] = field_.cell_of(xi);
+        if (i >= owned) {
+          for (std::size_t a = 0; a < 3; ++a) v.lr[a][i] = 0.0;
+          continue;
+        }
         double e[3];
         field_.field_at(xi, s_.lr_interpolate, e);
         for (std::size_t a = 0; a < 3; ++a) v.lr[a][i] = v.q[i] * e[a];  // seed eq. 11 (F = q E)
       }
     }
     if (s_.all_pairs) {
-      for (std::size_t i = 0; i < v.n; ++i) sweep_row(v, i, nullptr, i + 1, v.n, correct, v.n);
+      for (std::size_t i = 0; i < v.n; ++i) sweep_row(v, i, nullptr, i + 1, v.n, correct, v.n, v.n, nullptr);
     } else if (pair_list_ >= 0) {
       const uint32_t* offsets = nullptr;
       const uint32_t* partners = nullptr;
       tfx_pair_list_get(ctx, pair_list_, &offsets, &partners);
-      // Several ranks: the pairs with an owned particle (rows [0, owned)); a ghost's row keeps
-      // only its owned partners (ghost-ghost pairs are their owners' business).
-      const std::size_t owned = tfx_owned_particle_count(ctx);
+      // Several ranks: the pairs with an owned particle (rows [0, owned)), each cross-rank pair
+      // once: by the owner of the lower id (as the DEM's contacts); ghost-ghost pairs are their
+      // owners' business.
+      const int64_t* id = tfx_particle_ids(ctx);
       if (offsets)
         for (std::size_t i = 0; i < v.n; ++i)
-          sweep_row(v, i, partners, offsets[i], offsets[i + 1], correct, i < owned ? v.n : owned);
+          sweep_row(v, i, partners, offsets[i], offsets[i + 1], correct, i < owned ? v.n : owned, owned, id);
     }
-    if (s_.wall != WallImage::None) wall_images(ctx, v);
+    reverse_add(ctx, correct);
+    if (s_.wall != WallImage::None) wall_images(ctx, v, owned);
+  }
+
+  // Several ranks: the pair forces (and far-field corrections) the sweep put on ghost rows, to
+  // their owners. Collective; a no-op on one rank.
+  void reverse_add(tfx_context* ctx, bool far_corrections) {
+    if (tfx_rank_count(ctx) <= 1) return;
+    const char* names[6] = {kShortRangeColumns[0], kShortRangeColumns[1], kShortRangeColumns[2],
+                            kLongRangeColumns[0],  kLongRangeColumns[1],  kLongRangeColumns[2]};
+    if (tfx_particle_reverse_add(ctx, names, far_corrections ? 6 : 3) != TFX_OK)
+      tfx_fail(ctx, "DES_ES_MODEL: the electrostatic forces on ghost particles could not be sent to their owners");
   }
 
   // Particle i against partners[first..last) (or the indices first..last when partners is null).
   // The scalar force is > 0 for repulsion; i's share is summed in registers, j's written directly.
-  // Partners j >= partner_limit are skipped (a ghost row's ghost partners).
+  // Partners j >= partner_limit are skipped (a ghost row's ghost partners), and ghost partners
+  // (j >= ghosts) of a lower id than i's (that pair is computed by the ghost's owner).
   void sweep_row(View& v, std::size_t i, const uint32_t* partners, std::size_t first, std::size_t last, bool correct,
-                 std::size_t partner_limit) {
+                 std::size_t partner_limit, std::size_t ghosts, const int64_t* id) {
+    const int64_t id_i = id && i < ghosts ? id[i] : 0;
     const double xi = v.x[0][i], yi = v.x[1][i], zi = v.x[2][i], qi = v.q[i], ri = v.r[i], ai = alpha_[i];
     const double cutoff = s_.cutoff;
     const bool coulomb = s_.model == Model::Coulomb;
@@ -334,6 +364,7 @@ class ElectrostaticForces final : public usr::Module {
     for (std::size_t slot = first; slot < last; ++slot) {
       const std::size_t j = partners ? partners[slot] : slot;
       if (j >= partner_limit) continue;
+      if (j >= ghosts && id && i < ghosts && id[j] < id_i) continue;
       const double qj = v.q[j];
       if (qi == 0.0 && qj == 0.0) continue;  // neutral pairs feel nothing in either model
       const double dx = v.x[0][j] - xi, dy = v.x[1][j] - yi, dz = v.x[2][j] - zi;
@@ -387,13 +418,14 @@ class ElectrostaticForces final : public usr::Module {
   }
 
   // Image forces of the walls within the cut-off: the mirror particle at distance 2s.
-  void wall_images(tfx_context* ctx, View& v) {
+  // Rows [0, rows): a ghost's images are its owner's.
+  void wall_images(tfx_context* ctx, View& v, std::size_t rows) {
     const std::size_t walls = tfx_wall_count(ctx);
     for (std::size_t w = 0; w < walls; ++w) {
       tfx_wall wall{};
       if (tfx_wall_info(ctx, w, &wall) != TFX_OK) continue;
       const std::size_t a = static_cast<std::size_t>(wall.axis);
-      for (std::size_t i = 0; i < v.n; ++i) {
+      for (std::size_t i = 0; i < std::min(rows, v.n); ++i) {
         if (v.q[i] == 0.0) continue;
         const double s = std::max(wall.inward * (v.x[a][i] - wall.position), v.r[i]);  // pressed in: at contact
         if (s >= s_.cutoff * v.r[i]) continue;  // mirror distance 2s beyond cutoff (r + r)

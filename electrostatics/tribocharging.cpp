@@ -15,6 +15,10 @@
 
 namespace tribofix::electrostatics {
 
+// Several ranks: the charge a substep's contacts on other ranks gave an owned particle, C
+// (tfx_particle_reverse_column; applied and zeroed in usr2_des).
+constexpr const char* kReceivedColumn = "charge_received";
+
 double condenser_transfer(const ChargingPair& pair, double area, double q_i, double r_i, double q_j, double r_j,
                           bool wall) {
   const double inv_ri2 = 1.0 / (r_i * r_i);
@@ -74,9 +78,12 @@ class TriboCharging final : public usr::Module {
   // the charge the owner of i loses is exactly what the owner of j gains. Applying after the
   // substep also means that the ghosts' charges are those of their owners whenever the force
   // models read them (they are refreshed right after usr2_des). docs/parallel.md "Electrostatics
-  // on N ranks". Several ranks: a rank takes the wall contacts of its owned particles and the
-  // pairs with at least one owned particle (ghost-ghost pairs are its peers' business).
+  // on N ranks". Several ranks: the DEM delivers a contact of an owned particle and a ghost on
+  // one rank only (the owner of the lower id), and wall contacts of owned particles only. The
+  // ghost's share goes into its charge_received row, which the DEM's reverse message of this
+  // substep adds to the owner's (tfx_particle_reverse_column); usr2_des applies it there.
   void contact_events(tfx_context* ctx, const tfx_contact_event* events, std::size_t count) override {
+    double* received = tfx_particle_column(ctx, kReceivedColumn);  // null on one rank
     const double* q = tfx_particle_column(ctx, kChargeColumn);
     const double* r = tfx_particle_column(ctx, "radius");
     const double* x[3] = {tfx_particle_column(ctx, "x"), tfx_particle_column(ctx, "y"), tfx_particle_column(ctx, "z")};
@@ -112,6 +119,15 @@ class TriboCharging final : public usr::Module {
         t.dq = condenser_transfer(pair, pi * r_star * grown, q[i], r[i], q[j], r[j], false);  // seed eq. 5
         t.j = j;
         t.j_id = id[j];
+        // A ghost's share to its owner (the pair is computed on this rank only).
+        if (received && i >= owned) {
+          received[i] -= t.dq;
+          t.i_ghost = true;
+        }
+        if (received && j >= owned) {
+          received[j] += t.dq;
+          t.j_ghost = true;
+        }
       } else {
         if (i >= owned) continue;
         const double phi_w = ev.wall >= 1 && ev.wall <= 6 ? s.face_work_function[static_cast<std::size_t>(ev.wall)]
@@ -126,7 +142,8 @@ class TriboCharging final : public usr::Module {
   }
 
   void usr2_des(tfx_context* ctx) override {
-    if (pending_.empty()) return;
+    double* received = tfx_particle_column(ctx, kReceivedColumn);  // several ranks only
+    if (pending_.empty() && !received) return;
     double* q = tfx_particle_column(ctx, kChargeColumn);
     const double* r = tfx_particle_column(ctx, "radius");
     if (!q || !r) {
@@ -137,13 +154,22 @@ class TriboCharging final : public usr::Module {
     if (tfx_particle_count(ctx) != rows_at_events_) remap(ctx);
     const std::size_t owned = tfx_owned_particle_count(ctx);
     for (const Transfer& t : pending_) {
-      if (t.i != kGone) q[t.i] -= t.dq;  // seed eq. 5: i gives dq to j; the pair's total is unchanged
+      // seed eq. 5: i gives dq to j; the pair's total is unchanged (a ghost's share went to its owner)
+      if (t.i != kGone && !t.i_ghost) q[t.i] -= t.dq;
       if (t.wall == 0) {
-        if (t.j != kGone) q[t.j] += t.dq;
+        if (t.j != kGone && !t.j_ghost) q[t.j] += t.dq;
       } else if (t.i != kGone) {
         if (tfx_wall_charge_add(ctx, t.wall, t.point, t.dq) != TFX_OK) lost_pending_ += t.dq;  // seed eq. 6
       }
     }
+    // What the other ranks' contacts gave the owned particles (the DEM's reverse message).
+    if (received)
+      for (std::size_t k = 0; k < owned; ++k)
+        if (received[k] != 0.0) {
+          q[k] += received[k];
+          if (settings_.breakdown_field > 0.0) limit(q[k], r[k]);
+          received[k] = 0.0;
+        }
     if (settings_.breakdown_field > 0.0)
       for (const Transfer& t : pending_) {
         if (t.i != kGone && t.i < owned) limit(q[t.i], r[t.i]);
@@ -207,6 +233,7 @@ class TriboCharging final : public usr::Module {
     std::size_t i = 0, j = 0;
     int64_t i_id = 0, j_id = 0;
     int wall = 0;
+    bool i_ghost = false, j_ghost = false;  // the share was sent to the owner (charge_received)
     double dq = 0.0;  // C, from i to j (or to the wall)
     double point[3] = {0.0, 0.0, 0.0};
   };
@@ -227,6 +254,12 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
     return nullptr;
   }
   tfx_particle_refresh_column(ctx, kChargeColumn);  // partners read it: the ghosts follow their owners
+  // Several ranks: the ghost partners' shares of a substep's transfers, sent to their owners.
+  if (tfx_rank_count(ctx) > 1 && (tfx_particle_add_column(ctx, kReceivedColumn, 0.0) != TFX_OK ||
+                                  tfx_particle_reverse_column(ctx, kReceivedColumn) != TFX_OK)) {
+    tfx_fail(ctx, "DES_TRIBOCHARGING: could not add the charge_received column for several ranks");
+    return nullptr;
+  }
   declare_charge_monitors(ctx);
   tfx_monitor_add(ctx, "charge_discharged_total");
   return std::make_unique<TriboCharging>(read_settings(ctx));

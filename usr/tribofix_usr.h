@@ -222,7 +222,8 @@ size_t tfx_pair_list_get(tfx_context* ctx, int handle, const uint32_t** offsets,
  * On N ranks each rank's particle columns hold its OWNED particles, rows [0, owned), followed by
  * ghost copies of foreign particles near its part of the domain. A module computes pair forces
  * over pairs with an owned particle (ghost-ghost pairs can be skipped) and per-particle sums over
- * owned rows only; what it writes to ghost rows is thrown away (their x, v, omega and the columns
+ * owned rows only; what it writes to ghost rows is thrown away unless sent to the owner with
+ * tfx_particle_reverse_add or tfx_particle_reverse_column (their x, v, omega and the columns
  * asked for with tfx_particle_refresh_column are overwritten from their owners after every
  * substep). On one rank: owned = all, the reductions are no-ops, nothing else changes.
  * Functions marked COLLECTIVE must be called on every rank at the same point (same hook, same
@@ -238,6 +239,20 @@ int tfx_allreduce_max(tfx_context* ctx, double* values, size_t n);
  * it: "charge"). Call when the module is created or in usr0 (before the first substep); TFX_OK,
  * TFX_UNKNOWN for no such column. A no-op on one rank. */
 int tfx_particle_refresh_column(tfx_context* ctx, const char* name);
+/* Pairs of an owned particle and a ghost are computed on one rank only, the owner of the lower
+ * id (the DEM's contacts and their contact events; a module's own pair sweep may do the same).
+ * What such a pair gives the ghost reaches its owner through one of these two: */
+/* COLLECTIVE: each ghost row's values of the named columns are added to its owner's row (in
+ * source-rank order: the same sums in every run), then the ghost rows are set to 0 (a pair
+ * force sweep's reactions on ghosts). TFX_OK, TFX_UNKNOWN for no such column; a no-op on one
+ * rank. */
+int tfx_particle_reverse_add(tfx_context* ctx, const char* const* names, size_t count);
+/* In every substep, what the module wrote to the column's ghost rows during the contact events
+ * (a charge transfer to a partner held as a ghost) is added to the owners' rows in the DEM's
+ * reverse message, before usr1_des, and the ghost rows are set to 0; the module applies and
+ * clears the owned rows itself (usr2_des). Call when the module is created or in usr0; TFX_OK,
+ * TFX_UNKNOWN for no such column. A no-op on one rank. */
+int tfx_particle_reverse_column(tfx_context* ctx, const char* name);
 
 /* ---- monitor columns ----
  * A module adds its own columns to RUN_NAME_monitor.csv: declare them before the run starts

@@ -219,11 +219,27 @@ void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
   des::ParticleStore& store = solver.particles();
   sort_owned(store);
   ghosts_ = std::make_unique<GhostParticles>(comm_, map_, grid_, store, distance_);
-  setup_exchange();
-  solver.neighbors().set_paired_rows(ghosts_->owned());  // no ghost-ghost pairs
-  solver.set_checked_rows(ghosts_->owned());             // the ghosts' owners remove them
-  solver.neighbors().build(store, solver.domain().search_box());
   const std::size_t owned = ghosts_->owned();
+  // Every cross-rank pair is computed once, by the owner of the lower id, and the reaction goes
+  // back to the other owner (exchange_pair_forces). Only the owned particles that are ghosts
+  // elsewhere can receive one: they go last among the owned rows (still in cell order), so the
+  // fused sweep integrates all rows before them block by block, and them after the message.
+  std::vector<std::uint8_t> exported(owned, 0);
+  for (const std::vector<std::size_t>& rows : ghosts_->sent_rows())
+    for (std::size_t row : rows) exported[row] = 1;
+  std::vector<std::uint32_t> order;
+  order.reserve(owned);
+  for (std::size_t i = 0; i < owned; ++i)
+    if (!exported[i]) order.push_back(static_cast<std::uint32_t>(i));
+  const std::size_t interior = order.size();
+  for (std::size_t i = 0; i < owned; ++i)
+    if (exported[i]) order.push_back(static_cast<std::uint32_t>(i));
+  ghosts_->permute_owned(store, order);
+  setup_exchange();
+  solver.neighbors().set_paired_rows(owned, true);  // no ghost-ghost pairs; owned-ghost on one rank
+  solver.set_copy_rows(interior, owned);
+  solver.set_checked_rows(owned);  // the ghosts' owners remove them
+  solver.neighbors().build(store, solver.domain().search_box());
   const double *x = store.real(des::Real::X), *y = store.real(des::Real::Y), *z = store.real(des::Real::Z);
   x0_.assign(x, x + owned);
   y0_.assign(y, y + owned);
@@ -343,32 +359,63 @@ void DemParallel::cover_range(des::DemSolver& solver, double gap) {
   if (ghosts_) rebuild(solver, ghosts_->owned());  // collective
 }
 
+void DemParallel::add_reverse_column(std::size_t column) {
+  if (std::find(reverse_columns_.begin(), reverse_columns_.end(), column) != reverse_columns_.end()) return;
+  reverse_columns_.push_back(column);
+  if (ghosts_) setup_exchange();  // collective: the message sizes change
+}
+
+void DemParallel::reverse_add(des::DemSolver& solver, std::span<const std::size_t> columns) {
+  des::ParticleStore& store = solver.particles();
+  ghosts_->reverse_add(comm_, store, columns);
+  for (std::size_t c : columns) std::fill(store.column(c) + ghosts_->owned(), store.column(c) + store.size(), 0.0);
+}
+
+std::size_t DemParallel::reverse_width() const { return 6 + reverse_columns_.size(); }
+
 void DemParallel::setup_exchange() {
   const auto ranks = static_cast<std::size_t>(size_);
   const std::vector<std::vector<std::size_t>>& rows = ghosts_->sent_rows();
-  const std::size_t width = refresh_columns_.reals.size();
-  std::vector<int> sent(ranks), held(ranks);
-  for (std::size_t r = 0; r < ranks; ++r) sent[r] = static_cast<int>(rows[r].size());
-  mpi_check(MPI_Alltoall(sent.data(), 1, MPI_INT, held.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
+  const std::size_t width = refresh_columns_.reals.size(), back = reverse_width();
+  sent_.assign(ranks, 0);
+  held_.assign(ranks, 0);
+  for (std::size_t r = 0; r < ranks; ++r) sent_[r] = static_cast<int>(rows[r].size());
+  mpi_check(MPI_Alltoall(sent_.data(), 1, MPI_INT, held_.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
   send_counts_.assign(ranks, 0);
   recv_counts_.assign(ranks, 0);
   send_offsets_.assign(ranks, 0);
   recv_offsets_.assign(ranks, 0);
   int send_total = 0, recv_total = 0;
   std::size_t ghosts = 0;
+  // Both messages of a substep, the forward one (owners -> ghosts: x, v, omega, ...) and the
+  // reverse one (ghosts -> owners: forces, torques, ...), have the same counts: each is sized
+  // for the larger. A rank that stops early (agree) then meets either with a matching message,
+  // and the flag word tells the others to stop.
   for (std::size_t r = 0; r < ranks; ++r) {
-    send_counts_[r] = 1 + static_cast<int>(width) * sent[r];
-    recv_counts_[r] = 1 + static_cast<int>(width) * held[r];
+    const int forward_out = static_cast<int>(width) * sent_[r], reverse_out = static_cast<int>(back) * held_[r];
+    const int forward_in = static_cast<int>(width) * held_[r], reverse_in = static_cast<int>(back) * sent_[r];
+    send_counts_[r] = 1 + std::max(forward_out, reverse_out);
+    recv_counts_[r] = 1 + std::max(forward_in, reverse_in);
     send_offsets_[r] = send_total;
     recv_offsets_[r] = recv_total;
     send_total += send_counts_[r];
     recv_total += recv_counts_[r];
-    ghosts += static_cast<std::size_t>(held[r]);
+    ghosts += static_cast<std::size_t>(held_[r]);
   }
   if (ghosts != ghosts_->ghosts())
     throw std::runtime_error("parallel DEM: the ghost counts per source do not add up to the ghost rows");
   send_buffer_.assign(static_cast<std::size_t>(send_total), 0.0);
   recv_buffer_.assign(static_cast<std::size_t>(recv_total), 0.0);
+}
+
+int DemParallel::send_and_receive() {
+  mpi_check(MPI_Alltoallv(send_buffer_.data(), send_counts_.data(), send_offsets_.data(), MPI_DOUBLE,
+                          recv_buffer_.data(), recv_counts_.data(), recv_offsets_.data(), MPI_DOUBLE, comm_),
+            "MPI_Alltoallv");
+  int all = 0;
+  for (std::size_t r = 0; r < static_cast<std::size_t>(size_); ++r)
+    all |= static_cast<int>(recv_buffer_[static_cast<std::size_t>(recv_offsets_[r])]);
+  return all;
 }
 
 int DemParallel::exchange(const des::ParticleStore* store, int flags) {
@@ -385,12 +432,7 @@ int DemParallel::exchange(const des::ParticleStore* store, int flags) {
     for (std::size_t row : rows[r])
       for (std::size_t c = 0; c < width; ++c) *out++ = column[c][row];
   }
-  mpi_check(MPI_Alltoallv(send_buffer_.data(), send_counts_.data(), send_offsets_.data(), MPI_DOUBLE,
-                          recv_buffer_.data(), recv_counts_.data(), recv_offsets_.data(), MPI_DOUBLE, comm_),
-            "MPI_Alltoallv");
-  int all = 0;
-  for (std::size_t r = 0; r < ranks; ++r) all |= static_cast<int>(recv_buffer_[static_cast<std::size_t>(recv_offsets_[r])]);
-  return all;
+  return send_and_receive();
 }
 
 bool DemParallel::after_substep(des::DemSolver& solver) {
@@ -440,10 +482,54 @@ bool DemParallel::after_substep(des::DemSolver& solver) {
   std::size_t row = owned;
   for (std::size_t r = 0; r < static_cast<std::size_t>(size_); ++r) {
     const double* in = recv_buffer_.data() + recv_offsets_[r] + 1;
-    const std::size_t count = static_cast<std::size_t>(recv_counts_[r] - 1) / width;
+    const auto count = static_cast<std::size_t>(held_[r]);
     for (std::size_t k = 0; k < count; ++k, ++row)
       for (std::size_t c = 0; c < width; ++c) column[c][row] = *in++;
   }
+  return true;
+}
+
+bool DemParallel::exchange_pair_forces(des::DemSolver& solver) {
+  des::ParticleStore& store = solver.particles();
+  const auto ranks = static_cast<std::size_t>(size_);
+  const std::size_t owned = ghosts_->owned();
+  if (store.size() != owned + ghosts_->ghosts()) {
+    failure_ = "parallel DEM: a rank's particle rows no longer match its ghost layout before the reverse message";
+    exchange(nullptr, kFailed);  // the peers meet it in their reverse message and stop too
+    collective_failure_ = true;
+    return false;
+  }
+  std::vector<std::size_t> columns;
+  for (des::Real c : {des::Real::FX, des::Real::FY, des::Real::FZ, des::Real::TX, des::Real::TY, des::Real::TZ})
+    columns.push_back(static_cast<std::size_t>(c));
+  columns.insert(columns.end(), reverse_columns_.begin(), reverse_columns_.end());
+  const std::size_t width = columns.size();
+  std::vector<double*> column(width);
+  for (std::size_t c = 0; c < width; ++c) column[c] = store.column(columns[c]);
+  // The ghost rows follow the owned ones grouped by source rank: each group goes back to its
+  // source in the order it came.
+  std::size_t row = owned;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    double* out = send_buffer_.data() + send_offsets_[r];
+    *out++ = 0.0;  // flags: none (a rank that stopped sends kFailed from agree())
+    for (int k = 0; k < held_[r]; ++k, ++row)
+      for (std::size_t c = 0; c < width; ++c) *out++ = column[c][row];
+  }
+  const int all = send_and_receive();
+  if (all & kFailed) {
+    collective_failure_ = true;
+    return false;
+  }
+  // Added in source-rank order and, per source, in the order of the rows sent there: the same
+  // sums in every run.
+  const std::vector<std::vector<std::size_t>>& sent = ghosts_->sent_rows();
+  for (std::size_t r = 0; r < ranks; ++r) {
+    const double* in = recv_buffer_.data() + recv_offsets_[r] + 1;
+    for (std::size_t p : sent[r])
+      for (std::size_t c = 0; c < width; ++c) column[c][p] += *in++;
+  }
+  // The module columns' ghost values were sent: zero them for the next substep.
+  for (std::size_t c = 6; c < width; ++c) std::fill(column[c] + owned, column[c] + store.size(), 0.0);
   return true;
 }
 
@@ -514,13 +600,17 @@ std::string DemParallel::rebalance_if_due(des::DemSolver& solver, double step_st
   return std::string(at) + format_load(before) + moved + format_load(after);
 }
 
-std::string DemParallel::summary() const {
+std::string DemParallel::summary(const des::DemSolver& solver) const {
   const LoadReport load = gather_load(comm_, static_cast<std::int64_t>(ghosts_->owned()));
   const std::int64_t migrated = sum_over_ranks(comm_, migrated_);
   const std::int64_t ghosts = sum_over_ranks(comm_, static_cast<std::int64_t>(ghosts_->ghosts()));
+  const DemTotals t = totals(solver);
+  char contacts[160];
+  std::snprintf(contacts, sizeof contacts, "; last substep: %.0f contact evaluations on all ranks for %.0f contacts",
+                t.evaluated, t.contacts);
   return "parallel DEM: " + format_load(load) + "; " + std::to_string(ghosts) + " ghost copies; " +
          std::to_string(rebuilds_) + " global rebuilds and " + std::to_string(migrated) +
-         " migrations since the start";
+         " migrations since the start" + contacts;
 }
 
 DemTotals DemParallel::totals(const des::DemSolver& solver) const {
@@ -529,14 +619,15 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
   const double *vx = p.real(des::Real::VX), *vy = p.real(des::Real::VY), *vz = p.real(des::Real::VZ);
   const double *wx = p.real(des::Real::WX), *wy = p.real(des::Real::WY), *wz = p.real(des::Real::WZ);
   const double *m = p.real(des::Real::Mass), *inv_i = p.real(des::Real::InverseInertia);
-  double local[6] = {static_cast<double>(owned), 0.0, 0.0, 0.0, 0.0, 0.0};
+  double local[7] = {static_cast<double>(owned), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (std::size_t i = 0; i < owned; ++i) {
     local[1] += m[i];
     local[2] += 0.5 * m[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
                 0.5 / inv_i[i] * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]);
   }
   // Contacts as the serial DemStats counts them: touching pairs (each once: by the owner of the
-  // lower id) and wall contacts (per axis) of the last substep.
+  // lower id, the only rank whose list holds a cross-rank pair) and wall contacts (per axis) of
+  // the last substep.
   const des::NeighborList& list = const_cast<des::DemSolver&>(solver).neighbors();
   const auto offsets = list.offsets();
   const auto partners = list.partners();
@@ -561,8 +652,9 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
   // Only own rows are removed (set_checked_rows): each removal is counted once, by its owner.
   local[4] = static_cast<double>(solver.stats().escapes);
   local[5] = static_cast<double>(solver.stats().outflows);
-  double sums[6] = {0, 0, 0, 0, 0, 0};
-  mpi_check(MPI_Allreduce(local, sums, 6, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+  local[6] = static_cast<double>(solver.stats().contacts);  // what this rank computed
+  double sums[7] = {0, 0, 0, 0, 0, 0, 0};
+  mpi_check(MPI_Allreduce(local, sums, 7, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
   double max_local[2] = {solver.stats().max_overlap_ratio, static_cast<double>(owned)}, max_global[2] = {0.0, 0.0};
   mpi_check(MPI_Allreduce(max_local, max_global, 2, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
   DemTotals t;
@@ -574,6 +666,7 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
   t.particles_max = max_global[1];
   t.escapes = sums[4];
   t.outflows = sums[5];
+  t.evaluated = sums[6];
   return t;
 }
 

@@ -3,16 +3,18 @@
 //
 // Each rank's solver store holds its owned particles (rows [0, owned)) followed by ghost copies
 // of every foreign particle within D = 2 r_max + skin of one of its cells (the neighbour list's
-// cut-off). Every rank computes every pair of its list; its owned particles therefore get the
-// complete contact force (a partner of an owned particle that can touch it before the next
-// rebuild is a ghost here, see below), and the ghosts' forces and integration are thrown away:
-// the ghosts' x, v, omega are overwritten from their owners after every substep (refresh). A
-// cross-rank pair is thus computed on both ranks, each applying its own particle's half: the
-// issue asks for once per pair; this is the remaining gap (docs/parallel.md).
+// cut-off). Every pair is computed once: the list holds the owned-owned pairs and an
+// owned-ghost pair only on the rank that owns the lower id (a partner of an owned particle that
+// can touch it before the next rebuild is a ghost here, see below). The reactions accumulated on
+// the ghost rows go back to their owners in the reverse message of the substep
+// (exchange_pair_forces, before usr1_des); the owned particles that are ghosts elsewhere are the
+// last owned rows, integrated after it. The ghosts are not integrated: their x, v, omega are
+// overwritten from their owners after every substep (refresh).
 //
-// One message per substep: an MPI_Alltoallv carries every rank's flags (moved beyond skin/2,
-// lost rows, failed) together with the ghost update, so the decision and the refresh cost one
-// collective (DemParallel::exchange).
+// Two messages per substep, MPI_Alltoallv with the same counts: the reverse one (forces), and
+// the forward one that carries every rank's flags (moved beyond skin/2, lost rows, failed)
+// together with the ghost update, so the decision and the refresh cost one collective
+// (DemParallel::exchange).
 //
 // Global rebuilds. After a substep, when any owned particle on any rank moved more than skin/2
 // since the last global rebuild (the neighbour list's own rule, so the list never rebuilds on
@@ -34,6 +36,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -62,6 +65,7 @@ struct DemTotals {
   double escapes = 0.0;         // particles that left the domain since the start, summed
   double outflows = 0.0;        // particles that left through outlets since the start, summed
   double particles_max = 0.0;   // owned particles of the fullest rank (load imbalance = max / mean)
+  double evaluated = 0.0;       // contacts the ranks evaluated in the last substep, summed (= contacts)
 };
 
 class DemParallel {
@@ -90,6 +94,12 @@ class DemParallel {
   // Collective: the agreement after DemSolver::advance. True when every rank succeeded. Call it
   // unless after_substep already returned false (the peers have agreed then).
   bool agree(bool ok);
+  // Collective, in every substep after the pair forces (DesHooks::exchange_pair_forces): every
+  // cross-rank pair is in one rank's list only (the owner of the lower id), so the forces and
+  // torques accumulated on the ghost rows, and the reverse columns, are sent to their owners and
+  // added there (source-rank order). The reverse columns' ghost rows are then zeroed. False when
+  // a peer stopped (collective_failure()).
+  bool exchange_pair_forces(des::DemSolver& solver);
   // Collective: the failure text of the lowest failing rank, on every rank.
   std::string failure_text(const std::string& mine);
   // Collective: every rank's lines (the solver's warnings and notes of a fluid step) on rank 0,
@@ -109,7 +119,9 @@ class DemParallel {
   long rebalances() const { return rebalances_; }
 
   // Collective: particles per rank (imbalance max/mean), ghosts, rebuilds and migrations, one line.
-  std::string summary() const;
+  // The line also compares the contacts the ranks evaluated in the last substep (summed) with
+  // the distinct contacts (totals): equal when every cross-rank pair is computed once.
+  std::string summary(const des::DemSolver& solver) const;
   // Collective: global sums and maxima for the monitor.
   DemTotals totals(const des::DemSolver& solver) const;
   // Collective: the owned particles of every rank gathered into `into` on rank 0 (others: untouched),
@@ -128,6 +140,13 @@ class DemParallel {
   // and a pair range (a module's pair list: pairs within r_i + r_j + gap) the ghosts must cover:
   // the ghost distance becomes at least 2 r_max + gap + skin (a global rebuild when it grows).
   void add_refresh_column(std::size_t column);
+  // A real column whose ghost rows a module writes during the contact events of a substep (a
+  // charge transfer to a partner held as a ghost): added to the owners' rows in the reverse
+  // message of the same substep (exchange_pair_forces). Collective when called after start().
+  void add_reverse_column(std::size_t column);
+  // Collective: every ghost row's values of the real columns are added to the owner's row
+  // (GhostParticles::reverse_add, source-rank order), then the ghost rows are zeroed.
+  void reverse_add(des::DemSolver& solver, std::span<const std::size_t> columns);
   void cover_range(des::DemSolver& solver, double gap);
   double ghost_distance() const { return distance_; }
 
@@ -151,6 +170,10 @@ class DemParallel {
   // Returns the OR of every rank's flags.
   int exchange(const des::ParticleStore* store, int flags);
   void setup_exchange();
+  // The per-substep MPI_Alltoallv of send_buffer_ into recv_buffer_ (both messages of a
+  // substep); returns the OR of the flag words received.
+  int send_and_receive();
+  std::size_t reverse_width() const;  // doubles per ghost row in the reverse message
   void sort_owned(des::ParticleStore& store) const;
 
   MPI_Comm comm_ = MPI_COMM_NULL;  // a duplicate: the DEM's messages never meet others'
@@ -164,6 +187,8 @@ class DemParallel {
   std::unique_ptr<GhostParticles> ghosts_;
   ColumnSelection refresh_columns_;
   std::vector<double> x0_, y0_, z0_;  // owned positions at the last global rebuild
+  std::vector<std::size_t> reverse_columns_;  // module columns of the reverse message
+  std::vector<int> sent_, held_;  // rows sent to / ghost rows held from each rank
   std::vector<int> send_counts_, send_offsets_, recv_counts_, recv_offsets_;  // exchange(), doubles
   std::vector<double> send_buffer_, recv_buffer_;
   long rebuilds_ = 0;

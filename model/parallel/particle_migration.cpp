@@ -178,6 +178,21 @@ void GhostParticles::refresh(MPI_Comm comm, des::ParticleStore& store, const Col
   write_rows(store, columns, received, owned_);
 }
 
+void GhostParticles::permute_owned(des::ParticleStore& store, std::span<const std::uint32_t> order) {
+  if (store.size() != owned_ + ghosts_ || order.size() != owned_)
+    throw std::logic_error("ghost permute_owned: the order does not cover the owned rows");
+  std::vector<std::uint32_t> full(store.size());
+  std::vector<std::size_t> new_row(owned_);
+  for (std::size_t k = 0; k < owned_; ++k) {
+    full[k] = order[k];
+    new_row[order[k]] = k;
+  }
+  for (std::size_t k = owned_; k < full.size(); ++k) full[k] = static_cast<std::uint32_t>(k);
+  store.permute(full);
+  for (std::vector<std::size_t>& rows : sent_rows_)
+    for (std::size_t& row : rows) row = new_row[row];
+}
+
 void GhostParticles::drop(des::ParticleStore& store) const {
   if (store.size() != owned_ + ghosts_) throw std::logic_error("ghost drop: the store was resized since the ghosts were built");
   store.resize(owned_);

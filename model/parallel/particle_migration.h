@@ -68,6 +68,10 @@ class GhostParticles {
   // on its ghosts, deposited quantities). Contributions are added in source-rank order, so the
   // sum is the same in every run. The ghost rows keep their values.
   void reverse_add(MPI_Comm comm, des::ParticleStore& store, std::span<const std::size_t> real_columns) const;
+  // Reorders the owned rows (row k becomes row order[k] of now, as ParticleStore::permute;
+  // order covers [0, owned)); the ghost rows stay, and the rows sent to each rank are renamed,
+  // so the ghosts elsewhere keep their order. Not collective.
+  void permute_owned(des::ParticleStore& store, std::span<const std::uint32_t> order);
   // Removes the ghost rows (before migration or re-building).
   void drop(des::ParticleStore& store) const;
 

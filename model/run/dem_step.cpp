@@ -170,7 +170,7 @@ class DemStep final : public StepStage {
     // (ParallelParticleSection; no gather): any rank count reads it (N -> M; docs/parallel.md).
     if (!parallel_write_section_) return;  // initialize stopped before it was made
     parallel_write_section_->set(parallel_->owned(), parallel_->restart_history(*solver_));
-    const std::string summary = parallel_->summary();
+    const std::string summary = parallel_->summary(*solver_);
     if (parallel_->root()) services_->log(2, summary);
   }
 
@@ -250,6 +250,8 @@ class DemStep final : public StepStage {
       };
       ctx->owned_particles = [this] { return parallel_->owned(); };
       ctx->refresh_column = [this](std::size_t column) { parallel_->add_refresh_column(column); };
+      ctx->reverse_column = [this](std::size_t column) { parallel_->add_reverse_column(column); };
+      ctx->reverse_add = [this](std::span<const std::size_t> columns) { parallel_->reverse_add(*solver_, columns); };
     }
     ctx->pending_pair_ranges.clear();
     ctx_ = ctx;
@@ -368,6 +370,10 @@ class DemStep final : public StepStage {
         if (const std::optional<std::size_t> column = solver_->particles().find_column(name))
           parallel_->add_refresh_column(*column);
       ctx->pending_refresh_columns.clear();
+      for (const std::string& name : ctx->pending_reverse_columns)
+        if (const std::optional<std::size_t> column = solver_->particles().find_column(name))
+          parallel_->add_reverse_column(*column);
+      ctx->pending_reverse_columns.clear();
       parallel_->start(*solver_);
     } catch (const std::exception& e) {
       tfx_fail(ctx, e.what());
@@ -604,6 +610,7 @@ class DemStep final : public StepStage {
     bool wants_contact_events() const override { return false; }
     bool contact_events(std::span<const tfx_contact_event>) override { return true; }
     bool acts_at(des::DesCallPoint point) const override { return point == des::DesCallPoint::Usr2; }
+    bool exchange_pair_forces() override { return parallel_.exchange_pair_forces(solver_); }
 
    private:
     parallel::DemParallel& parallel_;
@@ -649,6 +656,8 @@ class DemStep final : public StepStage {
     bool reads_forces_after_substep() const override { return link_ != nullptr || services_.has_modules(); }
     // Parallel: the global rebuilds follow the list's own skin/2 rule (DemParallel::after_substep).
     bool rebuilds_neighbors() const override { return parallel_ != nullptr; }
+    // Parallel: the ghosts' reactions (and the modules' reverse columns) to their owners.
+    bool exchange_pair_forces() override { return !parallel_ || parallel_->exchange_pair_forces(*solver_); }
     bool contact_events(std::span<const tfx_contact_event> events) override {
       return services_.deliver_contact_events(events.data(), events.size());
     }

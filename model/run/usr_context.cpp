@@ -271,17 +271,46 @@ int tfx_allreduce_max(tfx_context* ctx, double* values, size_t n) {
   return tribofix::run::max_over_world(std::span<double>(values, n)) ? TFX_OK : TFX_UNKNOWN;
 }
 
-int tfx_particle_refresh_column(tfx_context* ctx, const char* name) {
+namespace {
+// A column the parallel DEM carries in one of its per-substep messages: asked for before the
+// particles exist (modules being created), it waits in `pending` for the DEM's start.
+int carry_column(tfx_context* ctx, const char* name, std::vector<std::string> tfx_context::*pending,
+                 std::function<void(std::size_t)> tfx_context::*apply) {
   if (!ctx || !name || !*name) return TFX_UNKNOWN;
   try {
     if (!ctx->particles) {
       if (!ctx->dem_enabled) return TFX_UNKNOWN;
-      ctx->pending_refresh_columns.emplace_back(name);
+      (ctx->*pending).emplace_back(name);
       return TFX_OK;
     }
     const std::optional<std::size_t> column = ctx->particles->find_column(name);
     if (!column) return TFX_UNKNOWN;
-    if (ctx->refresh_column) ctx->refresh_column(*column);
+    if (ctx->*apply) (ctx->*apply)(*column);
+    return TFX_OK;
+  } catch (...) {
+    return TFX_UNKNOWN;
+  }
+}
+}  // namespace
+
+int tfx_particle_refresh_column(tfx_context* ctx, const char* name) {
+  return carry_column(ctx, name, &tfx_context::pending_refresh_columns, &tfx_context::refresh_column);
+}
+
+int tfx_particle_reverse_column(tfx_context* ctx, const char* name) {
+  return carry_column(ctx, name, &tfx_context::pending_reverse_columns, &tfx_context::reverse_column);
+}
+
+int tfx_particle_reverse_add(tfx_context* ctx, const char* const* names, size_t count) {
+  if (!ctx || (!names && count > 0) || !ctx->particles) return TFX_UNKNOWN;
+  try {
+    std::vector<std::size_t> columns;
+    for (size_t k = 0; k < count; ++k) {
+      const std::optional<std::size_t> column = names[k] ? ctx->particles->find_column(names[k]) : std::nullopt;
+      if (!column) return TFX_UNKNOWN;  // the same answer on every rank: the same columns everywhere
+      columns.push_back(*column);
+    }
+    if (ctx->reverse_add) ctx->reverse_add(columns);
     return TFX_OK;
   } catch (...) {
     return TFX_UNKNOWN;

@@ -4,6 +4,7 @@
 #include <array>
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,6 +64,11 @@ struct tfx_context {
   std::function<void(double)> cover_pair_range;
   std::function<void(std::size_t)> refresh_column;
   std::vector<std::string> pending_refresh_columns;
+  // reverse_column: added to the DEM's per-substep reverse message (pending like the refresh
+  // columns); reverse_add: ghost rows added to their owners now (collective).
+  std::function<void(std::size_t)> reverse_column;
+  std::vector<std::string> pending_reverse_columns;
+  std::function<void(std::span<const std::size_t>)> reverse_add;
 
   // The case plugin's tfx_usr_drag (DRAG_TYPE = 'USER_DRAG'), set when the plugin is loaded;
   // the CFD-DEM link takes it at the gas stage's start.

@@ -129,6 +129,38 @@ TEST(NeighborList, MatchesBruteForceOnRandomPolydispersePackings) {
   }
 }
 
+// The parallel DEM's rule (set_paired_rows with lower_id_only): rows from `own` on are copies;
+// no copy-copy pair, and a pair of an own row and a copy only when the own particle has the
+// lower id. Rows are shuffled so that row order and id order differ.
+TEST(NeighborList, PairsWithCopiesOnlyUnderTheLowerId) {
+  const double length = 1e-2, r_min = 1.5e-4, skin = 3e-5;
+  ParticleStore store = random_packing(1500, length, r_min, skin, 7u);
+  std::vector<std::uint32_t> order(store.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), std::mt19937(11u));
+  store.permute(order);
+  const std::size_t own = store.size() / 2;
+  std::map<std::int64_t, std::size_t> row_of;
+  for (std::size_t i = 0; i < store.size(); ++i) row_of[store.integer(Int::Id)[i]] = i;
+  NeighborList list({skin, 0, 0});
+  list.set_paired_rows(own, true);
+  list.build(store, cube(length));
+  const std::set<IdPair> got = list_pairs(list, store);
+  const BruteForce all = brute_force(store, skin);
+  // Kept: both own, or one own with the lower id (ordered() puts the lower id first).
+  const auto kept = [&](const IdPair& p) {
+    const bool first_own = row_of[p.first] < own, second_own = row_of[p.second] < own;
+    return (first_own && second_own) || (first_own && !second_own);
+  };
+  std::size_t cross = 0;
+  for (const IdPair& p : all.sure) {
+    EXPECT_EQ(got.count(p), kept(p) ? 1u : 0u) << p.first << "-" << p.second;
+    if (kept(p) && (row_of[p.first] < own) != (row_of[p.second] < own)) ++cross;
+  }
+  for (const IdPair& p : got) EXPECT_TRUE((all.sure.count(p) || all.borderline.count(p)) && kept(p));
+  EXPECT_GT(cross, 100u);  // the rule was exercised
+}
+
 TEST(NeighborList, DenseLatticeWithTouchingNeighbours) {
   // Spheres on a cubic lattice a little closer than their diameter: every lattice neighbour is a
   // pair, diagonals are not; many particles sit exactly on cell faces.

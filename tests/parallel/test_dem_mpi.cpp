@@ -95,6 +95,19 @@ TEST_P(DemMpiPour, SameParticlesAsTheSerialRun) {
   if (layout.ranks > 1) {
     EXPECT_NE(r.output.find("parallel DEM: " + std::to_string(layout.ranks) + " ranks"), std::string::npos)
         << r.output;
+    // Every cross-rank pair computed once (issue 7 item 3): the contacts the ranks evaluated in
+    // the last substep add up to the distinct contacts, no more (twice per cross-rank pair, and
+    // the ghosts' wall contacts, before).
+    const std::string key = "last substep: ";
+    const std::size_t at = r.output.rfind(key);
+    ASSERT_NE(at, std::string::npos) << r.output;
+    const double evaluated = std::stod(r.output.substr(at + key.size()));
+    const std::size_t for_at = r.output.find(" for ", at);
+    ASSERT_NE(for_at, std::string::npos) << r.output;
+    const double contacts = std::stod(r.output.substr(for_at + 5));
+    std::cout << "[ contacts ] " << layout.name << ": " << evaluated << " evaluated for " << contacts << "\n";
+    EXPECT_GT(contacts, 1000.0);  // the settled bed of 2750
+    EXPECT_EQ(evaluated, contacts);
   }
   expect_same(reference, read_snapshot(final_snapshot(dir)), layout.name);
   // The monitor is rank 0's, from global sums: the last row (count, energy, overlap, contacts)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include "model/parallel/load_balance.h"
 #include "model/parallel/metis_partition.h"
@@ -117,7 +118,7 @@ TEST(Ghosts, ExactlyTheParticlesNearThisRanksCells) {
       des::ParticleStore store = dealt_out(reference);
       migrate_particles(MPI_COMM_WORLD, map, grid, store);
       const std::size_t owned = store.size();
-      const GhostParticles ghosts(MPI_COMM_WORLD, map, grid, store, distance);
+      GhostParticles ghosts(MPI_COMM_WORLD, map, grid, store, distance);
       EXPECT_EQ(ghosts.owned(), owned);
       EXPECT_EQ(store.size(), owned + ghosts.ghosts());
       std::set<std::int64_t> got;
@@ -190,6 +191,18 @@ TEST(Ghosts, ExactlyTheParticlesNearThisRanksCells) {
         if (store.real(des::Real::FX)[p] != copies || store.real(des::Real::FY)[p] != ranks) ++wrong_sum;
       }
       EXPECT_EQ(wrong_sum, 0u);
+      // permute_owned (the parallel DEM puts the particles that are ghosts elsewhere last): the
+      // owned rows reversed, the ghosts elsewhere still get their own particle's values.
+      std::vector<std::uint32_t> reversed(owned);
+      for (std::size_t k = 0; k < owned; ++k) reversed[k] = static_cast<std::uint32_t>(owned - 1 - k);
+      ghosts.permute_owned(store, reversed);
+      for (std::size_t p = 0; p < owned; ++p)
+        store.column(charge)[p] = 2.0 * static_cast<double>(store.integer(des::Int::Id)[p]);
+      ghosts.refresh(MPI_COMM_WORLD, store, moved);
+      std::size_t wrong_after_permute = 0;
+      for (std::size_t g = owned; g < store.size(); ++g)
+        if (store.column(charge)[g] != 2.0 * static_cast<double>(store.integer(des::Int::Id)[g])) ++wrong_after_permute;
+      EXPECT_EQ(wrong_after_permute, 0u);
       ghosts.drop(store);
       EXPECT_EQ(store.size(), owned);
     }
