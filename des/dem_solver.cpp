@@ -313,14 +313,27 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after
       max_ratio = max_ratio_step_;
       max_ids[0] = max_ratio_ids_[0];
       max_ids[1] = max_ratio_ids_[1];
-      // Rows from deferred_rows_ on wait for the reactions of other ranks (finish_deferred).
-      const std::size_t e = std::max(b0, std::min(b1, deferred_rows_));
+      // Rows before receiving_rows_ wait for the reactions of other ranks (finish_receiving);
+      // copies are not integrated.
+      const std::size_t first = std::max(b0, std::min(b1, receiving_rows_));
+      const std::size_t last = std::max(first, std::min(b1, copy_rows_));
       if (clear_after)
-        update->apply_and_clear(b0, e);
+        update->apply_and_clear(first, last);
       else
-        update->apply(b0, e);
-      block_ok_ = inside_and_finite(b0, std::max(b0, std::min(e, checked_rows_)), dt) && block_ok_;
-      if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b0, e);
+        update->apply(first, last);
+      block_ok_ = inside_and_finite(first, std::max(first, std::min(last, checked_rows_)), dt) && block_ok_;
+      if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, first, last);
+      if (exchange_due_ && b1 >= receiving_rows_) {
+        // The pairs with copies are all in the rows before receiving_rows_: the copies'
+        // accumulators are complete once those rows are done, except that rows beyond what the
+        // sweep reached so far still hold the previous substep's values (none reached them yet).
+        if (zeroed < n) {
+          for (double* f : {p.fx, p.fy, p.fz, p.tx, p.ty, p.tz}) std::fill(f + zeroed, f + n, 0.0);
+          zeroed = n;
+        }
+        exchange_due_->start_pair_force_exchange(false);
+        exchange_due_ = nullptr;
+      }
     }
   }
   max_ratio_step_ = max_ratio;
@@ -329,14 +342,15 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after
   stats_.contacts += contacts;
 }
 
-void DemSolver::finish_deferred(const PostForceUpdate& update, bool clear_after, double h) {
+void DemSolver::finish_receiving(const PostForceUpdate& update, bool clear_after, double h) {
   const std::size_t n = particles_.size();
-  const std::size_t b = std::min(deferred_rows_, n), e = std::min(copy_rows_, n);
+  const std::size_t b = 0, e = std::min(receiving_rows_, n);
   if (clear_after) {
     update.apply_and_clear(b, e);
     // The copies' accumulators were sent: zero them too, as the next substep expects.
+    const std::size_t copies = std::min(copy_rows_, n);
     for (Real c : {Real::FX, Real::FY, Real::FZ, Real::TX, Real::TY, Real::TZ})
-      std::fill(particles_.real(c) + e, particles_.real(c) + n, 0.0);
+      std::fill(particles_.real(c) + copies, particles_.real(c) + n, 0.0);
   } else {
     update.apply(b, e);
   }
@@ -659,17 +673,25 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
       block_displaced_ = !reuse_displacement;
       const PostForceUpdate update(particles_, settings_.integrator, h, gravity, first_ab2_step_);
       const bool clear = clear_forces && s + 1 < substeps;
+      exchange_due_ = has_copy_rows() ? &hooks : nullptr;
       pair_sweep(h, false, &update, clear);
       if (has_copy_rows()) {
-        if (!hooks.exchange_pair_forces()) return false;
-        finish_deferred(update, clear, h);
+        if (exchange_due_) hooks.start_pair_force_exchange(false);  // no block reached it (no rows)
+        exchange_due_ = nullptr;
+        if (!hooks.finish_pair_force_exchange()) return false;
+        finish_receiving(update, clear, h);
       }
       forces_zero_ = clear;
       if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
     } else {
       compute_forces(h, events);
-      if (events && !events_.empty() && !hooks.contact_events(events_)) return false;
-      if (has_copy_rows() && !hooks.exchange_pair_forces()) return false;
+      const bool delivered = !events || events_.empty() || hooks.contact_events(events_);
+      if (has_copy_rows()) {
+        // A rank whose events failed still takes part, so that its peers stop with it.
+        hooks.start_pair_force_exchange(!delivered);
+        if (!hooks.finish_pair_force_exchange()) return false;
+      }
+      if (!delivered) return false;
       if (!hooks.call(DesCallPoint::Usr1, time, h)) return false;
       PostForceUpdate(particles_, settings_.integrator, h, gravity, first_ab2_step_)
           .apply(0, std::min(particles_.size(), copy_rows_));  // copies: their owners integrate them

@@ -45,11 +45,15 @@ class DesHooks {
   // skin/2 since the last build (the parallel DEM's global rebuilds, docs/parallel.md): the DEM
   // then skips its own displacement test, which could never fire.
   virtual bool rebuilds_neighbors() const { return false; }
-  // Called in every substep of a solver with copy rows (DemSolver::set_copy_rows), after the
-  // pair forces and the contact events and before usr1_des and the integration of the deferred
-  // rows: the parallel DEM sends the copies' accumulated reactions to their owners, so that
-  // every cross-rank pair is computed once. False stops the run (a peer failed).
-  virtual bool exchange_pair_forces() { return true; }
+  // Solvers with copy rows (DemSolver::set_copy_rows), every substep: the parallel DEM's
+  // reverse message, which sends the copies' accumulated reactions to their owners (every
+  // cross-rank pair is computed once), in two halves. start: as soon as the copies'
+  // accumulators are complete (after the pairs of the rows that can touch a copy, and the
+  // contact events), so the message travels while the fused sweep goes on; failed: this rank
+  // stops (its peers learn it from the message). finish: before the receiving rows are
+  // integrated and before usr1_des; false stops the run (this rank or a peer failed).
+  virtual void start_pair_force_exchange(bool /*failed*/) {}
+  virtual bool finish_pair_force_exchange() { return true; }
 };
 
 struct DemSettings {
@@ -98,12 +102,13 @@ class DemSolver {
   void set_checked_rows(std::size_t rows) { checked_rows_ = rows; }
   // Several ranks (model/parallel/dem_parallel.h): rows [copies, n) are copies of other ranks'
   // particles. The list holds each of their pairs with an own particle on one rank only, so
-  // their accumulators collect the reactions that DesHooks::exchange_pair_forces sends to the
-  // owners. The own rows [deferred, copies) may receive such reactions: they are integrated
-  // after the exchange (the fused sweep integrates the others block by block). Copies get no
-  // wall contacts and are not integrated (their owners overwrite them after the substep).
-  void set_copy_rows(std::size_t deferred, std::size_t copies) {
-    deferred_rows_ = std::min(deferred, copies);
+  // their accumulators collect the reactions that the DesHooks pair force exchange sends to
+  // the owners. Only the own rows [0, receiving) may touch a copy or receive a reaction: the
+  // exchange starts once their pairs are done, and they are integrated after it (the fused
+  // sweep integrates the others block by block meanwhile). Copies get no wall contacts and are
+  // not integrated (their owners overwrite them after the substep).
+  void set_copy_rows(std::size_t receiving, std::size_t copies) {
+    receiving_rows_ = std::min(receiving, copies);
     copy_rows_ = copies;
   }
   bool has_copy_rows() const { return copy_rows_ != static_cast<std::size_t>(-1); }
@@ -148,8 +153,8 @@ class DemSolver {
   std::string overlap_abort_message() const;  // the stop at DES_OVERLAP_ABORT, with what to change
   std::string overlap_remedy() const;         // what to change, for the overlap warning and stop
   void refresh_list_cache();
-  // Fused sweep with copy rows: the deferred rows' integration and checks after the exchange.
-  void finish_deferred(const PostForceUpdate& update, bool clear_after, double h);
+  // Fused sweep with copy rows: the receiving rows' integration and checks after the exchange.
+  void finish_receiving(const PostForceUpdate& update, bool clear_after, double h);
 
   ParticleStore particles_;
   Domain domain_;
@@ -178,8 +183,9 @@ class DemSolver {
   bool block_ok_ = true;           // fused sweep: every particle integrated so far is inside and finite
   bool forces_zero_ = false;       // every force and torque accumulator is zero (see advance())
   std::size_t checked_rows_ = static_cast<std::size_t>(-1);  // set_checked_rows
-  std::size_t deferred_rows_ = static_cast<std::size_t>(-1);  // set_copy_rows
+  std::size_t receiving_rows_ = 0;  // set_copy_rows
   std::size_t copy_rows_ = static_cast<std::size_t>(-1);
+  DesHooks* exchange_due_ = nullptr;  // fused sweep: start the pair force exchange when it can
   bool block_displaced_ = false;   // fused sweep: one of them moved beyond skin/2 since the last build
   std::vector<std::uint8_t> escape_flags_;
   std::vector<std::string> warnings_;

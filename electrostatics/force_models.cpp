@@ -125,6 +125,9 @@ class ElectrostaticForces final : public usr::Module {
 
   void usr0(tfx_context* ctx) override {
     initialize_charges(ctx);
+    // Several ranks: a pair of an owned particle and a ghost once (by the owner of the lower id,
+    // the reactions sent back) or on both ranks (DES_CROSS_RANK_PAIRS = 'TWICE').
+    pairs_once_ = tfx_rank_count(ctx) > 1 && string_keyword(ctx, "DES_CROSS_RANK_PAIRS") != "TWICE";
     const View v = view_of(ctx);
     double r_max = 0.0, r_min = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < v.n; ++i) {
@@ -325,7 +328,7 @@ class ElectrostaticForces final : public usr::Module {
       // Several ranks: the pairs with an owned particle (rows [0, owned)), each cross-rank pair
       // once: by the owner of the lower id (as the DEM's contacts); ghost-ghost pairs are their
       // owners' business.
-      const int64_t* id = tfx_particle_ids(ctx);
+      const int64_t* id = pairs_once_ ? tfx_particle_ids(ctx) : nullptr;
       if (offsets)
         for (std::size_t i = 0; i < v.n; ++i)
           sweep_row(v, i, partners, offsets[i], offsets[i + 1], correct, i < owned ? v.n : owned, owned, id);
@@ -337,7 +340,7 @@ class ElectrostaticForces final : public usr::Module {
   // Several ranks: the pair forces (and far-field corrections) the sweep put on ghost rows, to
   // their owners. Collective; a no-op on one rank.
   void reverse_add(tfx_context* ctx, bool far_corrections) {
-    if (tfx_rank_count(ctx) <= 1) return;
+    if (!pairs_once_) return;
     const char* names[6] = {kShortRangeColumns[0], kShortRangeColumns[1], kShortRangeColumns[2],
                             kLongRangeColumns[0],  kLongRangeColumns[1],  kLongRangeColumns[2]};
     if (tfx_particle_reverse_add(ctx, names, far_corrections ? 6 : 3) != TFX_OK)
@@ -629,6 +632,7 @@ class ElectrostaticForces final : public usr::Module {
   CellField field_;
   PoissonField poisson_;
   bool warned_ = false;
+  bool pairs_once_ = false;  // several ranks, DES_CROSS_RANK_PAIRS = 'ONCE' (usr0)
   bool warned_flying_ = false;  // fes_over_weight_max passed kFlyingRatio (warned once per run)
   std::vector<double> restored_field_;
   std::vector<double> alpha_;       // per particle, see prepare_particles

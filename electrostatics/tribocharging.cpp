@@ -254,9 +254,11 @@ std::unique_ptr<usr::Module> create(tfx_context* ctx) {
     return nullptr;
   }
   tfx_particle_refresh_column(ctx, kChargeColumn);  // partners read it: the ghosts follow their owners
-  // Several ranks: the ghost partners' shares of a substep's transfers, sent to their owners.
-  if (tfx_rank_count(ctx) > 1 && (tfx_particle_add_column(ctx, kReceivedColumn, 0.0) != TFX_OK ||
-                                  tfx_particle_reverse_column(ctx, kReceivedColumn) != TFX_OK)) {
+  // Several ranks: the ghost partners' shares of a substep's transfers, sent to their owners
+  // (with DES_CROSS_RANK_PAIRS = 'TWICE' both ranks see the contact and apply their own share).
+  const bool once = tfx_rank_count(ctx) > 1 && string_keyword(ctx, "DES_CROSS_RANK_PAIRS") != "TWICE";
+  if (once && (tfx_particle_add_column(ctx, kReceivedColumn, 0.0) != TFX_OK ||
+               tfx_particle_reverse_column(ctx, kReceivedColumn) != TFX_OK)) {
     tfx_fail(ctx, "DES_TRIBOCHARGING: could not add the charge_received column for several ranks");
     return nullptr;
   }

@@ -22,7 +22,10 @@ source "$root/bench/timed_run.sh"
 # Per layout: two short runs without restarts (TSTOP = 2 ms and 10 ms; their difference is the
 # cost of the substeps alone, without seeding, start-up and output), then the full case with a
 # restart every 0.5 ms (the imbalance is logged at each restart write).
-for spec in "serial 0" "np2_nodesj 2 NODESJ=2" "np2_metis 2 DOMAIN_DECOMPOSITION=METIS"; do
+# np2_metis_twice: DES_CROSS_RANK_PAIRS = 'TWICE' (cross-rank pairs on both ranks, no reverse
+# message), against the default 'ONCE'.
+for spec in "serial 0" "np2_nodesj 2 NODESJ=2" "np2_metis 2 DOMAIN_DECOMPOSITION=METIS" \
+            "np2_metis_twice 2 DOMAIN_DECOMPOSITION=METIS DES_CROSS_RANK_PAIRS=TWICE"; do
   set -- $spec
   name=$1 ranks=$2
   shift 2
@@ -46,11 +49,11 @@ n, dtsolid = particles("serial")
 substeps = lambda tstop: round(tstop / dtsolid + 0.5)
 steps = substeps(1.0e-2) - substeps(2.0e-3)
 per_substep = {name: (float(times[name + "_long"]) - float(times[name + "_short"])) / steps
-               for name in ("serial", "np2_nodesj", "np2_metis")}
+               for name in ("serial", "np2_nodesj", "np2_metis", "np2_metis_twice")}
 serial, serial_step = float(times["serial"]), per_substep["serial"]
 result = {"case": "bench/dem_mpi_scaling/mfix.dat", "particles": n, "dtsolid_s": dtsolid,
           "load_average_at_start": load, "machine": platform.machine(), "runs": []}
-for name, ranks in (("serial", 1), ("np2_nodesj", 2), ("np2_metis", 2)):
+for name, ranks in (("serial", 1), ("np2_nodesj", 2), ("np2_metis", 2), ("np2_metis_twice", 2)):
     t, step = float(times[name]), per_substep[name]
     result["runs"].append({"name": name, "ranks": ranks, "wall_s": t, "speedup_whole_run": serial / t,
                            "substep_ms": 1e3 * step, "speedup_substeps": serial_step / step,

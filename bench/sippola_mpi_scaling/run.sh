@@ -2,7 +2,8 @@
 # Strong scaling 1 -> 2 MPI ranks of the reduced Sippola column (issue 7 benchmark): the tutorial
 # deck with its one reduction override (IC_DES_NP(2,1) = 35100), gas, tribocharging and each
 # electrostatic model, run serially and at 2 ranks on NODESJ slabs and on METIS, with the gas
-# solved in slabs (GAS_DECOMPOSITION = 'SLABS', the default) and, on METIS, replicated.
+# solved in slabs (GAS_DECOMPOSITION = 'SLABS', the default) and, on METIS, replicated, and on
+# METIS with the cross-rank pairs computed on both ranks (DES_CROSS_RANK_PAIRS = 'TWICE').
 # The cost per fluid step is the wall-time difference of a run to TSTOP_LONG and one to
 # TSTOP_SHORT (start-up, seeding and the first outputs cancel). Writes
 # bench/results/sippola_mpi_scaling.{json,md}, with the load average at the start, rank 0's
@@ -33,7 +34,8 @@ for model in "${model_list[@]}"; do
   es=("DES_ES_MODEL=$model")
   [ "$model" = NONE ] && es=("DES_ES_MODEL=NONE" "DES_TRIBOCHARGING=.F.")
   for spec in "serial 0" "np2_nodesj 2 NODESJ=2" "np2_metis 2 DOMAIN_DECOMPOSITION=METIS" \
-              "np2_metis_replicated 2 DOMAIN_DECOMPOSITION=METIS GAS_DECOMPOSITION=REPLICATED"; do
+              "np2_metis_replicated 2 DOMAIN_DECOMPOSITION=METIS GAS_DECOMPOSITION=REPLICATED" \
+              "np2_metis_twice 2 DOMAIN_DECOMPOSITION=METIS DES_CROSS_RANK_PAIRS=TWICE"; do
     set -- $spec
     name="${model}_$1" ranks=$2
     shift 2
@@ -69,7 +71,8 @@ result = {"case": "tutorials/sippola_column/mfix.dat IC_DES_NP(2,1)=35100", "loa
           "runs": []}
 for model in models:
     base = None
-    for name, ranks in (("serial", 1), ("np2_nodesj", 2), ("np2_metis", 2), ("np2_metis_replicated", 2)):
+    for name, ranks in (("serial", 1), ("np2_nodesj", 2), ("np2_metis", 2), ("np2_metis_replicated", 2),
+                        ("np2_metis_twice", 2)):
         key = f"{model}_{name}"
         step = (float(times[key + "_long"]) - float(times[key + "_short"])) / steps
         base = step if name == "serial" else base
@@ -83,7 +86,8 @@ for model in models:
 (out / "sippola_mpi_scaling.json").write_text(json.dumps(result, indent=2) + "\n")
 lines = ["# Reduced Sippola column, 1 -> 2 MPI ranks (bench/sippola_mpi_scaling/run.sh)", "",
          f"35 100 particles, 10 x 60 x 10 gas cells (solved in slabs of k, or replicated on every rank in "
-         f"np2_metis_replicated), tribocharging on except for NONE. "
+         f"np2_metis_replicated), tribocharging on except for NONE; np2_metis_twice computes the cross-rank "
+         f"pairs on both ranks (DES_CROSS_RANK_PAIRS = 'TWICE'; the others once, with a reverse message). "
          f"Cost per fluid step (DT = 1e-4 s): wall-time difference of runs to {long_} s and {short} s (each the "
          f"fastest of {os.environ.get('REPEATS', '3')} runs) over "
          f"{steps} fluid steps. Load average at the start: {load} on 2 cores.", "",

@@ -150,6 +150,7 @@ DemParallel::DemParallel(MPI_Comm comm, const input::Deck& deck, const std::stri
   for (des::Real c : {des::Real::X, des::Real::Y, des::Real::Z, des::Real::VX, des::Real::VY, des::Real::VZ,
                       des::Real::WX, des::Real::WY, des::Real::WZ})
     refresh_columns_.reals.push_back(static_cast<std::size_t>(c));
+  pairs_once_ = deck.string("DES_CROSS_RANK_PAIRS") != "TWICE";
 }
 
 DemParallel::~DemParallel() {
@@ -220,26 +221,54 @@ void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
   sort_owned(store);
   ghosts_ = std::make_unique<GhostParticles>(comm_, map_, grid_, store, distance_);
   const std::size_t owned = ghosts_->owned();
+  if (!pairs_once_) {
+    // DES_CROSS_RANK_PAIRS = 'TWICE': both ranks of a cross-rank pair compute it and keep their
+    // own particle's half (no reverse message; the ghosts' forces and integration are thrown away).
+    setup_exchange();
+    solver.neighbors().set_paired_rows(owned);  // no ghost-ghost pairs
+    solver.set_checked_rows(owned);
+    solver.neighbors().build(store, solver.domain().search_box());
+    remember_rebuild_positions(store);
+    return;
+  }
   // Every cross-rank pair is computed once, by the owner of the lower id, and the reaction goes
-  // back to the other owner (exchange_pair_forces). Only the owned particles that are ghosts
-  // elsewhere can receive one: they go last among the owned rows (still in cell order), so the
-  // fused sweep integrates all rows before them block by block, and them after the message.
+  // back to the other owner (the reverse message). Only the owned particles that are ghosts
+  // elsewhere can touch a ghost here or receive a reaction (a ghost's partner here is within
+  // 2 r_max + skin of the ghost, which sits in one of its owner's cells: it was sent there). They
+  // go first among the owned rows (still in cell order): once the sweep has done their pairs, the
+  // ghosts' accumulators are complete and the message starts, while the sweep goes on with the
+  // other rows, integrating them block by block; the first rows are integrated after it.
   std::vector<std::uint8_t> exported(owned, 0);
   for (const std::vector<std::size_t>& rows : ghosts_->sent_rows())
     for (std::size_t row : rows) exported[row] = 1;
   std::vector<std::uint32_t> order;
   order.reserve(owned);
   for (std::size_t i = 0; i < owned; ++i)
-    if (!exported[i]) order.push_back(static_cast<std::uint32_t>(i));
-  const std::size_t interior = order.size();
-  for (std::size_t i = 0; i < owned; ++i)
     if (exported[i]) order.push_back(static_cast<std::uint32_t>(i));
+  std::size_t receiving = order.size();
+  for (std::size_t i = 0; i < owned; ++i)
+    if (!exported[i]) order.push_back(static_cast<std::uint32_t>(i));
   ghosts_->permute_owned(store, order);
   setup_exchange();
   solver.neighbors().set_paired_rows(owned, true);  // no ghost-ghost pairs; owned-ghost on one rank
-  solver.set_copy_rows(interior, owned);
   solver.set_checked_rows(owned);  // the ghosts' owners remove them
   solver.neighbors().build(store, solver.domain().search_box());
+  // The argument above, checked: should a later row have a ghost partner after all (a particle
+  // outside its owner's cells), every owned row waits for the message instead.
+  const auto offsets = solver.neighbors().offsets();
+  const auto partners = solver.neighbors().partners();
+  for (std::size_t i = receiving; i < owned && receiving < owned; ++i)
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k)
+      if (partners[k] >= owned) {
+        receiving = owned;
+        break;
+      }
+  solver.set_copy_rows(receiving, owned);
+  remember_rebuild_positions(store);
+}
+
+void DemParallel::remember_rebuild_positions(const des::ParticleStore& store) {
+  const std::size_t owned = ghosts_->owned();
   const double *x = store.real(des::Real::X), *y = store.real(des::Real::Y), *z = store.real(des::Real::Z);
   x0_.assign(x, x + owned);
   y0_.assign(y, y + owned);
@@ -489,41 +518,56 @@ bool DemParallel::after_substep(des::DemSolver& solver) {
   return true;
 }
 
-bool DemParallel::exchange_pair_forces(des::DemSolver& solver) {
+std::vector<double*> DemParallel::reverse_columns(des::ParticleStore& store) const {
+  std::vector<double*> out;
+  for (des::Real c : {des::Real::FX, des::Real::FY, des::Real::FZ, des::Real::TX, des::Real::TY, des::Real::TZ})
+    out.push_back(store.real(c));
+  for (std::size_t c : reverse_columns_) out.push_back(store.column(c));
+  return out;
+}
+
+void DemParallel::start_pair_force_exchange(des::DemSolver& solver, bool failed) {
   des::ParticleStore& store = solver.particles();
   const auto ranks = static_cast<std::size_t>(size_);
   const std::size_t owned = ghosts_->owned();
-  if (store.size() != owned + ghosts_->ghosts()) {
+  if (!failed && store.size() != owned + ghosts_->ghosts()) {
     failure_ = "parallel DEM: a rank's particle rows no longer match its ghost layout before the reverse message";
-    exchange(nullptr, kFailed);  // the peers meet it in their reverse message and stop too
-    collective_failure_ = true;
-    return false;
+    failed = true;
   }
-  std::vector<std::size_t> columns;
-  for (des::Real c : {des::Real::FX, des::Real::FY, des::Real::FZ, des::Real::TX, des::Real::TY, des::Real::TZ})
-    columns.push_back(static_cast<std::size_t>(c));
-  columns.insert(columns.end(), reverse_columns_.begin(), reverse_columns_.end());
-  const std::size_t width = columns.size();
-  std::vector<double*> column(width);
-  for (std::size_t c = 0; c < width; ++c) column[c] = store.column(columns[c]);
+  const std::vector<double*> column = reverse_columns(store);
+  const std::size_t width = column.size();
   // The ghost rows follow the owned ones grouped by source rank: each group goes back to its
-  // source in the order it came.
+  // source in the order it came. A failed rank sends its flag only (the peers stop).
   std::size_t row = owned;
   for (std::size_t r = 0; r < ranks; ++r) {
     double* out = send_buffer_.data() + send_offsets_[r];
-    *out++ = 0.0;  // flags: none (a rank that stopped sends kFailed from agree())
+    *out++ = failed ? static_cast<double>(kFailed) : 0.0;
+    if (failed) continue;
     for (int k = 0; k < held_[r]; ++k, ++row)
       for (std::size_t c = 0; c < width; ++c) *out++ = column[c][row];
   }
-  const int all = send_and_receive();
+  mpi_check(MPI_Ialltoallv(send_buffer_.data(), send_counts_.data(), send_offsets_.data(), MPI_DOUBLE,
+                           recv_buffer_.data(), recv_counts_.data(), recv_offsets_.data(), MPI_DOUBLE, comm_,
+                           &reverse_request_),
+            "MPI_Ialltoallv");
+}
+
+bool DemParallel::finish_pair_force_exchange(des::DemSolver& solver) {
+  mpi_check(MPI_Wait(&reverse_request_, MPI_STATUS_IGNORE), "MPI_Wait");
+  int all = 0;
+  for (std::size_t r = 0; r < static_cast<std::size_t>(size_); ++r)
+    all |= static_cast<int>(recv_buffer_[static_cast<std::size_t>(recv_offsets_[r])]);
   if (all & kFailed) {
-    collective_failure_ = true;
+    collective_failure_ = true;  // every rank saw the flag: nobody calls agree() for this
     return false;
   }
+  des::ParticleStore& store = solver.particles();
+  const std::vector<double*> column = reverse_columns(store);
+  const std::size_t width = column.size(), owned = ghosts_->owned();
   // Added in source-rank order and, per source, in the order of the rows sent there: the same
   // sums in every run.
   const std::vector<std::vector<std::size_t>>& sent = ghosts_->sent_rows();
-  for (std::size_t r = 0; r < ranks; ++r) {
+  for (std::size_t r = 0; r < sent.size(); ++r) {
     const double* in = recv_buffer_.data() + recv_offsets_[r] + 1;
     for (std::size_t p : sent[r])
       for (std::size_t c = 0; c < width; ++c) column[c][p] += *in++;
@@ -531,6 +575,14 @@ bool DemParallel::exchange_pair_forces(des::DemSolver& solver) {
   // The module columns' ghost values were sent: zero them for the next substep.
   for (std::size_t c = 6; c < width; ++c) std::fill(column[c] + owned, column[c] + store.size(), 0.0);
   return true;
+}
+
+bool DemParallel::agree_before_substeps(bool ok) {
+  // TWICE: no reverse message; a failed rank's agree() meets the peers' per-substep exchange.
+  if (!pairs_once_) return ok;
+  if ((exchange(nullptr, ok ? 0 : kFailed) & kFailed) == 0) return true;
+  collective_failure_ = true;
+  return false;
 }
 
 bool DemParallel::agree(bool ok) {

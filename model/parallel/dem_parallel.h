@@ -94,12 +94,18 @@ class DemParallel {
   // Collective: the agreement after DemSolver::advance. True when every rank succeeded. Call it
   // unless after_substep already returned false (the peers have agreed then).
   bool agree(bool ok);
-  // Collective, in every substep after the pair forces (DesHooks::exchange_pair_forces): every
-  // cross-rank pair is in one rank's list only (the owner of the lower id), so the forces and
-  // torques accumulated on the ghost rows, and the reverse columns, are sent to their owners and
-  // added there (source-rank order). The reverse columns' ghost rows are then zeroed. False when
-  // a peer stopped (collective_failure()).
-  bool exchange_pair_forces(des::DemSolver& solver);
+  // Collective, in every substep (the DesHooks pair force exchange): every cross-rank pair is in
+  // one rank's list only (the owner of the lower id), so the forces and torques accumulated on
+  // the ghost rows, and the reverse columns, are sent to their owners (start: MPI_Ialltoallv)
+  // and added there in source-rank order (finish: MPI_Wait). The reverse columns' ghost rows are
+  // then zeroed. failed: this rank stops; finish is then false on every rank
+  // (collective_failure()).
+  void start_pair_force_exchange(des::DemSolver& solver, bool failed);
+  bool finish_pair_force_exchange(des::DemSolver& solver);
+  // Collective, at usr0_des of every fluid step: a rank whose hooks failed there stops with its
+  // peers before the substeps (whose reverse message is non-blocking: it would not meet agree()).
+  // False on every rank when one failed (collective_failure()).
+  bool agree_before_substeps(bool ok);
   // Collective: the failure text of the lowest failing rank, on every rank.
   std::string failure_text(const std::string& mine);
   // Collective: every rank's lines (the solver's warnings and notes of a fluid step) on rank 0,
@@ -149,6 +155,7 @@ class DemParallel {
   void reverse_add(des::DemSolver& solver, std::span<const std::size_t> columns);
   void cover_range(des::DemSolver& solver, double gap);
   double ghost_distance() const { return distance_; }
+  bool pairs_once() const { return pairs_once_; }  // DES_CROSS_RANK_PAIRS
 
   long rebuilds() const { return rebuilds_; }
   long migrated() const { return migrated_; }  // particles this rank sent away
@@ -174,6 +181,8 @@ class DemParallel {
   // substep); returns the OR of the flag words received.
   int send_and_receive();
   std::size_t reverse_width() const;  // doubles per ghost row in the reverse message
+  void remember_rebuild_positions(const des::ParticleStore& store);  // x0_, y0_, z0_ of the owned
+  std::vector<double*> reverse_columns(des::ParticleStore& store) const;  // forces, torques, modules'
   void sort_owned(des::ParticleStore& store) const;
 
   MPI_Comm comm_ = MPI_COMM_NULL;  // a duplicate: the DEM's messages never meet others'
@@ -188,6 +197,8 @@ class DemParallel {
   ColumnSelection refresh_columns_;
   std::vector<double> x0_, y0_, z0_;  // owned positions at the last global rebuild
   std::vector<std::size_t> reverse_columns_;  // module columns of the reverse message
+  MPI_Request reverse_request_ = MPI_REQUEST_NULL;
+  bool pairs_once_ = true;  // DES_CROSS_RANK_PAIRS = 'ONCE' (else 'TWICE': no reverse message)
   std::vector<int> sent_, held_;  // rows sent to / ghost rows held from each rank
   std::vector<int> send_counts_, send_offsets_, recv_counts_, recv_offsets_;  // exchange(), doubles
   std::vector<double> send_buffer_, recv_buffer_;

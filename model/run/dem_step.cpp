@@ -610,7 +610,8 @@ class DemStep final : public StepStage {
     bool wants_contact_events() const override { return false; }
     bool contact_events(std::span<const tfx_contact_event>) override { return true; }
     bool acts_at(des::DesCallPoint point) const override { return point == des::DesCallPoint::Usr2; }
-    bool exchange_pair_forces() override { return parallel_.exchange_pair_forces(solver_); }
+    void start_pair_force_exchange(bool failed) override { parallel_.start_pair_force_exchange(solver_, failed); }
+    bool finish_pair_force_exchange() override { return parallel_.finish_pair_force_exchange(solver_); }
 
    private:
     parallel::DemParallel& parallel_;
@@ -628,9 +629,13 @@ class DemStep final : public StepStage {
       ctx_.dtsolid = dtsolid;
       // The gas forces (CFD-DEM) at MFIX's points, before the modules' hooks.
       switch (point) {
-        case des::DesCallPoint::Usr0:
+        case des::DesCallPoint::Usr0: {
           if (link_) link_->begin_fluid_step();
-          return services_.call_hooks(&usr::Module::usr0_des);
+          const bool ok = services_.call_hooks(&usr::Module::usr0_des);
+          // Parallel: every rank knows before the substeps (the reverse message of a substep is
+          // non-blocking and would not meet a failed rank's agreement).
+          return parallel_ ? parallel_->agree_before_substeps(ok) && ok : ok;
+        }
         case des::DesCallPoint::Usr1:
           if (link_) link_->add_particle_forces();
           return services_.call_hooks(&usr::Module::usr1_des);
@@ -657,7 +662,10 @@ class DemStep final : public StepStage {
     // Parallel: the global rebuilds follow the list's own skin/2 rule (DemParallel::after_substep).
     bool rebuilds_neighbors() const override { return parallel_ != nullptr; }
     // Parallel: the ghosts' reactions (and the modules' reverse columns) to their owners.
-    bool exchange_pair_forces() override { return !parallel_ || parallel_->exchange_pair_forces(*solver_); }
+    void start_pair_force_exchange(bool failed) override {
+      if (parallel_) parallel_->start_pair_force_exchange(*solver_, failed);
+    }
+    bool finish_pair_force_exchange() override { return !parallel_ || parallel_->finish_pair_force_exchange(*solver_); }
     bool contact_events(std::span<const tfx_contact_event> events) override {
       return services_.deliver_contact_events(events.data(), events.size());
     }

@@ -107,7 +107,13 @@ TEST_P(DemMpiPour, SameParticlesAsTheSerialRun) {
     const double contacts = std::stod(r.output.substr(for_at + 5));
     std::cout << "[ contacts ] " << layout.name << ": " << evaluated << " evaluated for " << contacts << "\n";
     EXPECT_GT(contacts, 1000.0);  // the settled bed of 2750
-    EXPECT_EQ(evaluated, contacts);
+    const bool twice = std::find(layout.overrides.begin(), layout.overrides.end(), "DES_CROSS_RANK_PAIRS=TWICE") !=
+                       layout.overrides.end();
+    if (twice) {
+      EXPECT_GT(evaluated, contacts);  // the cross-rank pairs on both ranks, the ghosts' walls
+    } else {
+      EXPECT_EQ(evaluated, contacts);
+    }
   }
   expect_same(reference, read_snapshot(final_snapshot(dir)), layout.name);
   // The monitor is rank 0's, from global sums: the last row (count, energy, overlap, contacts)
@@ -123,7 +129,8 @@ INSTANTIATE_TEST_SUITE_P(
     // layers of the lattice and a halved ghost distance went unnoticed; with 5 it fails).
     ::testing::Values(Layout{"np1", 1, {}}, Layout{"np2_slabs", 2, {"JMAX=5"}},
                       Layout{"np4_blocks", 4, {"NODESI=2", "NODESJ=1", "NODESK=2"}},
-                      Layout{"np2_metis", 2, {"DOMAIN_DECOMPOSITION=METIS"}}),
+                      Layout{"np2_metis", 2, {"DOMAIN_DECOMPOSITION=METIS"}},
+                      Layout{"np2_slabs_twice", 2, {"JMAX=5", "DES_CROSS_RANK_PAIRS=TWICE"}}),
     [](const ::testing::TestParamInfo<Layout>& param) { return std::string(param.param.name); });
 
 // The monitor's global sums: 2 ranks and the serial run give the same rows.

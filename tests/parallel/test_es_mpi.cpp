@@ -192,7 +192,10 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"dipole_np2_metis", "DIPOLE", 2, {"DOMAIN_DECOMPOSITION=METIS"}},
                       Case{"dipole_lr_np1", "DIPOLE_LR", 1, {}}, Case{"dipole_lr_np2_slabs", "DIPOLE_LR", 2, {}},
                       Case{"dipole_lr_np4_blocks", "DIPOLE_LR", 4, {"NODESI=2", "NODESJ=2"}},
-                      Case{"dipole_lr_np2_metis", "DIPOLE_LR", 2, {"DOMAIN_DECOMPOSITION=METIS"}}),
+                      Case{"dipole_lr_np2_metis", "DIPOLE_LR", 2, {"DOMAIN_DECOMPOSITION=METIS"}},
+                      // Both ranks compute a cross-rank pair (no reverse message).
+                      Case{"dipole_lr_np2_metis_twice", "DIPOLE_LR", 2,
+                           {"DOMAIN_DECOMPOSITION=METIS", "DES_CROSS_RANK_PAIRS=TWICE"}}),
     [](const ::testing::TestParamInfo<Case>& param) { return std::string(param.param.name); });
 
 // The uninterrupted 2-rank DIPOLE_LR run both restart tests end against, once per process.

@@ -46,6 +46,14 @@ const tfx_keyword_spec kTable[] = {
      .doc = "CFD-DEM on N ranks: SLABS = each rank solves a slab of the gas cells' slowest axis "
             "(k; j in 2-D), REPLICATED = every rank solves the whole gas (TriboFIX)",
      .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
+    {.name = "DES_CROSS_RANK_PAIRS", .type = TFX_KW_STRING, .shape = "", .unit = "",
+     .default_value = "'ONCE'", .range = "", .allowed = "ONCE|TWICE", .category = kPar,
+     .doc = "DEM on N ranks: ONCE = a pair across a rank boundary (contact, tribocharging, "
+            "electrostatic) is computed by the owner of the lower id and its reaction sent back "
+            "(a second message per substep; LAMMPS newton on), TWICE = both ranks compute it, "
+            "each keeping its own half (LAMMPS newton off; faster when messages cost more than "
+            "the pairs) (TriboFIX)",
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DLB_NODESI", .type = TFX_KW_INTEGER, .shape = "1:100", .unit = "",
      .default_value = "0", .range = "[0,)", .allowed = "", .category = kPar,
      .doc = "Blocks in x of candidate layout n tried by dynamic load balancing (see DLB_DT)",
