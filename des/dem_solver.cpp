@@ -194,6 +194,10 @@ void DemSolver::refresh_list_cache() {
 // zeroed just before the first block whose pairs reach it (block_reach_), instead of in a
 // separate pass over all particles; they keep the substep's forces after it, as the integrators
 // promise (velocity Verlet and restarts read them).
+//
+// With copy rows (several ranks, set_copy_rows): the rows [0, receiving) wait for the other
+// ranks' reactions and are integrated after the exchange (finish_receiving); the exchange starts
+// after the block that ends them, since only those rows pair with copies.
 
 namespace {
 

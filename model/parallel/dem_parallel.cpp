@@ -400,7 +400,8 @@ void DemParallel::reverse_add(des::DemSolver& solver, std::span<const std::size_
   for (std::size_t c : columns) std::fill(store.column(c) + ghosts_->owned(), store.column(c) + store.size(), 0.0);
 }
 
-std::size_t DemParallel::reverse_width() const { return 6 + reverse_columns_.size(); }
+// TWICE: no reverse message, so it does not widen the forward one.
+std::size_t DemParallel::reverse_width() const { return pairs_once_ ? 6 + reverse_columns_.size() : 0; }
 
 void DemParallel::setup_exchange() {
   const auto ranks = static_cast<std::size_t>(size_);
@@ -580,7 +581,10 @@ bool DemParallel::finish_pair_force_exchange(des::DemSolver& solver) {
 bool DemParallel::agree_before_substeps(bool ok) {
   // TWICE: no reverse message; a failed rank's agree() meets the peers' per-substep exchange.
   if (!pairs_once_) return ok;
-  if ((exchange(nullptr, ok ? 0 : kFailed) & kFailed) == 0) return true;
+  // Every rank calls this at the same point, so a plain reduction of one flag does.
+  int failed = ok ? 0 : 1, any = 0;
+  mpi_check(MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
+  if (any == 0) return true;
   collective_failure_ = true;
   return false;
 }

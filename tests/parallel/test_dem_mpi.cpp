@@ -429,6 +429,17 @@ TEST(DemMpi, UnsupportedCasesStopCleanly) {
     EXPECT_NE(r.output.find("NODESI"), std::string::npos) << r.output;
     fs::remove_all(dir);
   }
+  // A stop inside the substeps of one rank (the overlap limit, reached first where the bed lands
+  // hardest) meets the others in a per-substep message, with the pairs once (two messages per
+  // substep) and twice: every rank stops, with the failing rank's message, and none hangs.
+  for (const char* pairs : {"DES_CROSS_RANK_PAIRS=ONCE", "DES_CROSS_RANK_PAIRS=TWICE"}) {
+    const fs::path dir = fresh_dir("overlap_stop");
+    const RunResult r = run_case(dir, 2, {"JMAX=5", "DES_OVERLAP_ABORT=0.02", pairs});
+    EXPECT_EQ(r.exit_code, 1) << pairs << "\n" << r.output;
+    EXPECT_NE(r.output.find("above the 2% at which the run stops (DES_OVERLAP_ABORT)"), std::string::npos)
+        << pairs << "\n" << r.output;
+    fs::remove_all(dir);
+  }
 }
 
 }  // namespace
