@@ -240,8 +240,10 @@ int tfx_allreduce_max(tfx_context* ctx, double* values, size_t n);
  * TFX_UNKNOWN for no such column. A no-op on one rank. */
 int tfx_particle_refresh_column(tfx_context* ctx, const char* name);
 /* Pairs of an owned particle and a ghost are computed on one rank only, the owner of the lower
- * id (the DEM's contacts and their contact events; a module's own pair sweep may do the same).
- * What such a pair gives the ghost reaches its owner through one of these two: */
+ * id (the DEM's contacts and their contact events; a module's own pair sweep may do the same),
+ * unless the deck sets DES_CROSS_RANK_PAIRS = 'TWICE' (read it with tfx_keyword_string): then
+ * both ranks see such a pair and each keeps its own particle's share. With 'ONCE' (the default)
+ * what the pair gives the ghost reaches its owner through one of these two: */
 /* COLLECTIVE: each ghost row's values of the named columns are added to its owner's row (in
  * source-rank order: the same sums in every run), then the ghost rows are set to 0 (a pair
  * force sweep's reactions on ghosts). TFX_OK, TFX_UNKNOWN for no such column; a no-op on one
