@@ -7,11 +7,13 @@
 // owned-ghost pair only on the rank that owns the lower id (a partner of an owned particle that
 // can touch it before the next rebuild is a ghost here, see below). The reactions accumulated on
 // the ghost rows go back to their owners in the reverse message of the substep
-// (exchange_pair_forces, before usr1_des); the owned particles that are ghosts elsewhere are the
-// last owned rows, integrated after it. The ghosts are not integrated: their x, v, omega are
+// (start/finish_pair_force_exchange, before usr1_des); the owned particles that are ghosts
+// elsewhere are the first owned rows: the message starts once their pairs are done, and they are
+// integrated after it. DES_CROSS_RANK_PAIRS = 'TWICE' instead computes a cross-rank pair on both
+// ranks (each keeps its own half; no reverse message). The ghosts are not integrated: their x, v, omega are
 // overwritten from their owners after every substep (refresh).
 //
-// Two messages per substep, MPI_Alltoallv with the same counts: the reverse one (forces), and
+// Two messages per substep with the same counts: the reverse one (forces, MPI_Ialltoallv), and
 // the forward one that carries every rank's flags (moved beyond skin/2, lost rows, failed)
 // together with the ghost update, so the decision and the refresh cost one collective
 // (DemParallel::exchange).
@@ -148,7 +150,7 @@ class DemParallel {
   void add_refresh_column(std::size_t column);
   // A real column whose ghost rows a module writes during the contact events of a substep (a
   // charge transfer to a partner held as a ghost): added to the owners' rows in the reverse
-  // message of the same substep (exchange_pair_forces). Collective when called after start().
+  // message of the same substep (finish_pair_force_exchange). Collective when called after start().
   void add_reverse_column(std::size_t column);
   // Collective: every ghost row's values of the real columns are added to the owner's row
   // (GhostParticles::reverse_add, source-rank order), then the ghost rows are zeroed.
