@@ -226,6 +226,7 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after
   std::size_t contacts = 0;
   double max_ratio = max_ratio_step_;  // in locals: the force stores could alias the members
   std::int64_t max_ids[2] = {max_ratio_ids_[0], max_ratio_ids_[1]};
+  DesHooks* in_flight = nullptr;  // the pair force exchange, once started in this sweep
   for (std::size_t b0 = 0, block = 0; b0 < n; b0 += kBlock, ++block) {
     const std::size_t b1 = std::min(n, b0 + kBlock);
     if constexpr (Fused) {
@@ -336,7 +337,10 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after
           zeroed = n;
         }
         exchange_due_->start_pair_force_exchange(false);
+        in_flight = exchange_due_;
         exchange_due_ = nullptr;
+      } else if (in_flight && block % 8 == 0) {
+        in_flight->progress_pair_force_exchange();
       }
     }
   }

@@ -53,6 +53,9 @@ class DesHooks {
   // stops (its peers learn it from the message). finish: before the receiving rows are
   // integrated and before usr1_des; false stops the run (this rank or a peer failed).
   virtual void start_pair_force_exchange(bool /*failed*/) {}
+  // Between start and finish, every few blocks of the fused sweep: lets MPI move the message
+  // (Open MPI progresses a non-blocking collective only inside MPI calls).
+  virtual void progress_pair_force_exchange() {}
   virtual bool finish_pair_force_exchange() { return true; }
 };
 

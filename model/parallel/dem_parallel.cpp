@@ -553,6 +553,12 @@ void DemParallel::start_pair_force_exchange(des::DemSolver& solver, bool failed)
             "MPI_Ialltoallv");
 }
 
+void DemParallel::progress_pair_force_exchange() {
+  int done = 0;
+  if (reverse_request_ != MPI_REQUEST_NULL)
+    mpi_check(MPI_Test(&reverse_request_, &done, MPI_STATUS_IGNORE), "MPI_Test");
+}
+
 bool DemParallel::finish_pair_force_exchange(des::DemSolver& solver) {
   mpi_check(MPI_Wait(&reverse_request_, MPI_STATUS_IGNORE), "MPI_Wait");
   int all = 0;

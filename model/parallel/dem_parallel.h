@@ -104,6 +104,7 @@ class DemParallel {
   // (collective_failure()).
   void start_pair_force_exchange(des::DemSolver& solver, bool failed);
   bool finish_pair_force_exchange(des::DemSolver& solver);
+  void progress_pair_force_exchange();  // MPI_Test between start and finish (not collective)
   // Collective, at usr0_des of every fluid step: a rank whose hooks failed there stops with its
   // peers before the substeps (whose reverse message is non-blocking: it would not meet agree()).
   // False on every rank when one failed (collective_failure()).

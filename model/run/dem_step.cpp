@@ -611,6 +611,7 @@ class DemStep final : public StepStage {
     bool contact_events(std::span<const tfx_contact_event>) override { return true; }
     bool acts_at(des::DesCallPoint point) const override { return point == des::DesCallPoint::Usr2; }
     void start_pair_force_exchange(bool failed) override { parallel_.start_pair_force_exchange(solver_, failed); }
+    void progress_pair_force_exchange() override { parallel_.progress_pair_force_exchange(); }
     bool finish_pair_force_exchange() override { return parallel_.finish_pair_force_exchange(solver_); }
 
    private:
@@ -664,6 +665,9 @@ class DemStep final : public StepStage {
     // Parallel: the ghosts' reactions (and the modules' reverse columns) to their owners.
     void start_pair_force_exchange(bool failed) override {
       if (parallel_) parallel_->start_pair_force_exchange(*solver_, failed);
+    }
+    void progress_pair_force_exchange() override {
+      if (parallel_) parallel_->progress_pair_force_exchange();
     }
     bool finish_pair_force_exchange() override { return !parallel_ || parallel_->finish_pair_force_exchange(*solver_); }
     bool contact_events(std::span<const tfx_contact_event> events) override {
