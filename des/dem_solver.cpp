@@ -352,18 +352,18 @@ void DemSolver::sweep(double dt, const PostForceUpdate* update, bool clear_after
 
 void DemSolver::finish_receiving(const PostForceUpdate& update, bool clear_after, double h) {
   const std::size_t n = particles_.size();
-  const std::size_t b = 0, e = std::min(receiving_rows_, n);
+  const std::size_t e = std::min(receiving_rows_, n);  // rows [0, e)
   if (clear_after) {
-    update.apply_and_clear(b, e);
+    update.apply_and_clear(0, e);
     // The copies' accumulators were sent: zero them too, as the next substep expects.
     const std::size_t copies = std::min(copy_rows_, n);
     for (Real c : {Real::FX, Real::FY, Real::FZ, Real::TX, Real::TY, Real::TZ})
       std::fill(particles_.real(c) + copies, particles_.real(c) + n, 0.0);
   } else {
-    update.apply(b, e);
+    update.apply(0, e);
   }
-  block_ok_ = inside_and_finite(b, std::max(b, std::min(e, checked_rows_)), h) && block_ok_;
-  if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, b, e);
+  block_ok_ = inside_and_finite(0, std::min(e, checked_rows_), h) && block_ok_;
+  if (!block_displaced_) block_displaced_ = neighbors_.displaced_beyond_half_skin(particles_, 0, e);
 }
 
 void DemSolver::pair_sweep(double dt, bool events, const PostForceUpdate* update, bool clear_after) {
