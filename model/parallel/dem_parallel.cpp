@@ -341,6 +341,7 @@ void DemParallel::apply_history(des::NeighborList& list, const des::ParticleStor
 }
 
 void DemParallel::rebuild(des::DemSolver& solver, std::size_t owned) {
+  const double started = MPI_Wtime();
   des::ParticleStore& store = solver.particles();
   // The history of every pair with an owned particle goes to the new owner of that particle.
   // (After a removal the solver has rebuilt its list over the remaining rows: rows and list agree.)
@@ -365,6 +366,7 @@ void DemParallel::rebuild(des::DemSolver& solver, std::size_t owned) {
   build_ghosts_and_list(solver);
   apply_history(solver.neighbors(), store, solver.spring_payload(), solver.state_payload(), incoming,
                 ghosts_->owned());
+  rebuild_seconds_ += MPI_Wtime() - started;
 }
 
 namespace {
@@ -439,9 +441,11 @@ void DemParallel::setup_exchange() {
 }
 
 int DemParallel::send_and_receive() {
+  const double started = MPI_Wtime();
   mpi_check(MPI_Alltoallv(send_buffer_.data(), send_counts_.data(), send_offsets_.data(), MPI_DOUBLE,
                           recv_buffer_.data(), recv_counts_.data(), recv_offsets_.data(), MPI_DOUBLE, comm_),
             "MPI_Alltoallv");
+  message_seconds_ += MPI_Wtime() - started;
   int all = 0;
   for (std::size_t r = 0; r < static_cast<std::size_t>(size_); ++r)
     all |= static_cast<int>(recv_buffer_[static_cast<std::size_t>(recv_offsets_[r])]);
@@ -560,7 +564,9 @@ void DemParallel::progress_pair_force_exchange() {
 }
 
 bool DemParallel::finish_pair_force_exchange(des::DemSolver& solver) {
+  const double started = MPI_Wtime();
   mpi_check(MPI_Wait(&reverse_request_, MPI_STATUS_IGNORE), "MPI_Wait");
+  message_seconds_ += MPI_Wtime() - started;
   int all = 0;
   for (std::size_t r = 0; r < static_cast<std::size_t>(size_); ++r)
     all |= static_cast<int>(recv_buffer_[static_cast<std::size_t>(recv_offsets_[r])]);
@@ -670,9 +676,16 @@ std::string DemParallel::summary(const des::DemSolver& solver) const {
   char contacts[160];
   std::snprintf(contacts, sizeof contacts, "; last substep: %.0f contact evaluations on all ranks for %.0f contacts",
                 t.evaluated, t.contacts);
+  // Wall time per rank, min and max over the ranks (a rank waiting for a slower one spends it in
+  // the messages).
+  double mine[4] = {rebuild_seconds_, message_seconds_, -rebuild_seconds_, -message_seconds_}, most[4] = {};
+  mpi_check(MPI_Allreduce(mine, most, 4, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  char seconds[160];
+  std::snprintf(seconds, sizeof seconds, "; wall time per rank in global rebuilds %.3g-%.3g s, in messages %.3g-%.3g s",
+                -most[2], most[0], -most[3], most[1]);
   return "parallel DEM: " + format_load(load) + "; " + std::to_string(ghosts) + " ghost copies; " +
          std::to_string(rebuilds_) + " global rebuilds and " + std::to_string(migrated) +
-         " migrations since the start" + contacts;
+         " migrations since the start" + contacts + seconds;
 }
 
 DemTotals DemParallel::totals(const des::DemSolver& solver) const {

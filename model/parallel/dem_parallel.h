@@ -208,6 +208,10 @@ class DemParallel {
   long rebuilds_ = 0;
   long migrated_ = 0;
   long rebalances_ = 0;
+  // Wall time (MPI_Wtime, s, cumulative) in the global rebuilds (history routing, migration,
+  // ghosts, list) and in the per-substep messages (the blocking exchange and the reverse
+  // message's MPI_Wait, so waiting for a slower rank counts here): summary() reports them.
+  double rebuild_seconds_ = 0.0, message_seconds_ = 0.0;
   std::optional<double> rebalance_interval_;  // DLB_DT, s (METIS only)
   double imbalance_threshold_ = 1.2;          // DLB_IMBALANCE
   std::optional<RebalancePolicy> policy_;     // started at the first call (the run's start time)
