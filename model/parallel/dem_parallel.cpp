@@ -211,8 +211,17 @@ void DemParallel::sort_owned(des::ParticleStore& store) const {
     key[i] = k[0] + cells[0] * (k[1] + cells[1] * k[2]);
   }
   std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  const std::uint64_t buckets = static_cast<std::uint64_t>(cells[0]) * cells[1] * cells[2];
+  if (buckets <= std::max<std::uint64_t>(4096, 4 * static_cast<std::uint64_t>(n))) {
+    // A counting sort (stable, as the sort below): the rebuilds do this for every owned particle.
+    std::vector<std::uint32_t> start(static_cast<std::size_t>(buckets) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++start[static_cast<std::size_t>(key[i]) + 1];
+    for (std::size_t b = 0; b < static_cast<std::size_t>(buckets); ++b) start[b + 1] += start[b];
+    for (std::size_t i = 0; i < n; ++i) order[start[static_cast<std::size_t>(key[i])]++] = static_cast<std::uint32_t>(i);
+  } else {
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  }
   store.permute(order);
 }
 
@@ -278,7 +287,8 @@ void DemParallel::remember_rebuild_positions(const des::ParticleStore& store) {
 
 std::vector<PairHistory> DemParallel::local_history(des::DemSolver& solver, bool owned_only,
                                                     std::vector<std::array<std::size_t, 2>>* pair_rows,
-                                                    std::optional<std::size_t> own_rows) const {
+                                                    std::optional<std::size_t> own_rows,
+                                                    const std::vector<std::uint8_t>* moving) const {
   des::NeighborList& list = solver.neighbors();
   const des::ParticleStore& store = solver.particles();
   const std::size_t owned = own_rows ? *own_rows : ghosts_ ? ghosts_->owned() : store.size();
@@ -293,6 +303,7 @@ std::vector<PairHistory> DemParallel::local_history(des::DemSolver& solver, bool
     for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
       const std::size_t j = partners[s];
       if (owned_only && i >= owned && j >= owned) continue;
+      if (moving && !(i < owned && (*moving)[i]) && !(j < owned && (*moving)[j])) continue;
       const double* sp = spring + 3 * static_cast<std::size_t>(s);
       const double* st = state + 2 * static_cast<std::size_t>(s);
       if (sp[0] == 0.0 && sp[1] == 0.0 && sp[2] == 0.0 && st[0] == 0.0 && st[1] == 0.0) continue;
@@ -309,7 +320,9 @@ std::vector<PairHistory> DemParallel::local_history(des::DemSolver& solver, bool
 }
 
 void DemParallel::apply_history(des::NeighborList& list, const des::ParticleStore& store, std::size_t spring_handle,
-                                std::size_t state_handle, const std::vector<PairHistory>& entries, std::size_t owned) {
+                                std::size_t state_handle, const std::vector<PairHistory>& entries, std::size_t owned,
+                                MissingHistory missing) {
+  if (entries.empty() && missing == MissingHistory::Keep) return;
   std::unordered_map<std::uint64_t, std::size_t> index;
   index.reserve(2 * entries.size());
   for (std::size_t e = 0; e < entries.size(); ++e) index.emplace(pair_key(entries[e].lo, entries[e].hi), e);
@@ -327,7 +340,7 @@ void DemParallel::apply_history(des::NeighborList& list, const des::ParticleStor
       double* st = state + 2 * static_cast<std::size_t>(s);
       const auto found = index.find(pair_key(id[i], id[j]));
       if (found == index.end()) {
-        sp[0] = sp[1] = sp[2] = st[0] = st[1] = 0.0;
+        if (missing == MissingHistory::Zero) sp[0] = sp[1] = sp[2] = st[0] = st[1] = 0.0;
         continue;
       }
       const PairHistory& h = entries[found->second];
@@ -343,16 +356,21 @@ void DemParallel::apply_history(des::NeighborList& list, const des::ParticleStor
 void DemParallel::rebuild(des::DemSolver& solver, std::size_t owned) {
   const double started = MPI_Wtime();
   des::ParticleStore& store = solver.particles();
-  // The history of every pair with an owned particle goes to the new owner of that particle.
+  // Only the history of a pair with a particle that changes owner travels, to that particle's
+  // new owner. Every other pair listed here after the rebuild was listed here before it (the
+  // rank that lists a pair follows from its particles' owners), and the list carries its
+  // history itself, by particle id, across the build (NeighborList payloads).
   // (After a removal the solver has rebuilt its list over the remaining rows: rows and list agree.)
   const std::vector<int> owners = particle_owners(map_, grid_, store, owned);
+  std::vector<std::uint8_t> moving(owned, 0);
+  for (std::size_t i = 0; i < owned; ++i) moving[i] = owners[i] != rank_ ? 1 : 0;
   std::vector<std::vector<double>> outgoing(static_cast<std::size_t>(size_));
   std::vector<std::array<std::size_t, 2>> rows;
-  const std::vector<PairHistory> history = local_history(solver, true, &rows, owned);
+  const std::vector<PairHistory> history = local_history(solver, true, &rows, owned, &moving);
   for (std::size_t k = 0; k < history.size(); ++k) {
     const auto [i, j] = rows[k];
-    const int to_i = i < owned ? owners[i] : -1;
-    const int to_j = j < owned ? owners[j] : -1;
+    const int to_i = i < owned && moving[i] ? owners[i] : -1;
+    const int to_j = j < owned && moving[j] ? owners[j] : -1;
     if (to_i >= 0) pack(history[k], outgoing[static_cast<std::size_t>(to_i)]);
     if (to_j >= 0 && to_j != to_i) pack(history[k], outgoing[static_cast<std::size_t>(to_j)]);
   }
@@ -365,7 +383,7 @@ void DemParallel::rebuild(des::DemSolver& solver, std::size_t owned) {
   migrated_ += static_cast<long>(moved.sent);
   build_ghosts_and_list(solver);
   apply_history(solver.neighbors(), store, solver.spring_payload(), solver.state_payload(), incoming,
-                ghosts_->owned());
+                ghosts_->owned(), MissingHistory::Keep);
   rebuild_seconds_ += MPI_Wtime() - started;
 }
 

@@ -20,11 +20,13 @@
 //
 // Global rebuilds. After a substep, when any owned particle on any rank moved more than skin/2
 // since the last global rebuild (the neighbour list's own rule, so the list never rebuilds on
-// its own in between), all ranks: collect the contact history of the pairs that involve an owned
-// particle, drop the ghosts, migrate particles to the owner of their cell, send each history
-// entry to the new owner of each owned particle of the pair, sort the owned particles by cell,
-// build the ghosts, rebuild the list and overwrite the history of every pair with an owned
-// particle from the entries. Between rebuilds every particle moves less than skin/2, so a pair
+// its own in between), all ranks: collect the contact history of the pairs with an owned
+// particle that changes owner, drop the ghosts, migrate particles to the owner of their cell,
+// send each history entry to the new owner of each such particle of the pair, sort the owned
+// particles by cell, build the ghosts, rebuild the list (which carries the history of the pairs
+// it listed before, by id) and overwrite the history of the pairs from the entries. A pair's
+// listing rank follows from its particles' owners, so a pair listed here after the rebuild
+// whose particles kept their owners was listed here before it. Between rebuilds every particle moves less than skin/2, so a pair
 // (i owned, j) that touches before the next rebuild was closer than r_i + r_j + skin at it, and
 // j is within 2 r_max + skin of i's cell: j is held here and the pair is in the list.
 //
@@ -140,9 +142,14 @@ class DemParallel {
   // pair with an owned particle, each pair on one rank only (both owned: here; an owned and a
   // ghost: on the rank that owns the lower id). Not collective.
   std::vector<PairHistory> restart_history(const des::DemSolver& solver) const;
-  // Rank 0: writes entries into the payloads of list (built over the gathered particles).
+  // Writes entries into the payloads of list (built over the gathered particles, or this rank's
+  // after a global rebuild). A listed pair without an entry is zeroed (Zero: the entries are the
+  // whole history) or keeps what the list carried across its build (Keep: the entries are the
+  // pairs that changed owner).
+  enum class MissingHistory { Zero, Keep };
   static void apply_history(des::NeighborList& list, const des::ParticleStore& store, std::size_t spring,
-                            std::size_t state, const std::vector<PairHistory>& entries, std::size_t owned);
+                            std::size_t state, const std::vector<PairHistory>& entries, std::size_t owned,
+                            MissingHistory missing = MissingHistory::Zero);
 
   // Modules (docs/parallel.md "Electrostatics on N ranks"). Collective when called after start():
   // a real column refreshed into the ghosts after every substep (with x, v, omega: "charge"),
@@ -170,10 +177,12 @@ class DemParallel {
   void rebuild(des::DemSolver& solver, std::size_t owned);
   void build_ghosts_and_list(des::DemSolver& solver);
   // pair_rows (optional): the store rows (i, j) of each returned pair, for routing it to their owners.
-  // owned: the own rows (default: ghosts_->owned()).
+  // owned: the own rows (default: ghosts_->owned()). moving (optional, per own row): only the
+  // pairs with a flagged own row.
   std::vector<PairHistory> local_history(des::DemSolver& solver, bool owned_only,
                                          std::vector<std::array<std::size_t, 2>>* pair_rows = nullptr,
-                                         std::optional<std::size_t> owned = std::nullopt) const;
+                                         std::optional<std::size_t> owned = std::nullopt,
+                                         const std::vector<std::uint8_t>* moving = nullptr) const;
   // The per-substep message: to every rank, one flag word followed by the refreshed columns of
   // the rows it holds as ghosts (counts fixed between rebuilds). One MPI_Alltoallv carries both
   // the ghost update and the all-ranks agreement (store null: the flag only, the values stale).
