@@ -104,24 +104,59 @@ GhostParticles::GhostParticles(MPI_Comm comm, const OwnershipMap& map, const gri
     }
   }
   const std::array<int, 3> n = grid.cells();
+  // The index range of cells that can be within distance of [lo, hi] along axis a, widened by one
+  // cell against round-off in the division (the exact test decides).
+  auto reach = [&](int a, double lo, double hi) {
+    const auto s = static_cast<std::size_t>(a);
+    const double h = grid.spacing(a), base = grid.box().lo[s];
+    const double l = std::floor((lo - distance - base) / h) - 1.0, u = std::floor((hi + distance - base) / h) + 1.0;
+    return std::array<int, 2>{static_cast<int>(std::clamp(l, 0.0, static_cast<double>(n[s] - 1))),
+                              static_cast<int>(std::clamp(u, 0.0, static_cast<double>(n[s] - 1)))};
+  };
+  // Per cell, once (METIS maps): whether every cell within reach of any point of it is this
+  // rank's. A particle inside such a cell has a sub-range of the cell's, so no target: most
+  // particles skip the per-cell search below (-1: not decided yet).
+  std::vector<std::int8_t> interior(map.is_block() ? 0 : map.cell_count(), -1);
+  auto interior_cell = [&](const grid::CellIndex& c) {
+    std::int8_t& known = interior[grid.cell(c)];
+    if (known < 0) {
+      const int at[3] = {c.i, c.j, c.k};
+      std::array<std::array<int, 2>, 3> range{};
+      for (int a = 0; a < 3; ++a)
+        range[static_cast<std::size_t>(a)] = reach(a, grid.face_position(a, at[a]), grid.face_position(a, at[a] + 1));
+      known = 1;
+      for (int k = range[2][0]; k <= range[2][1] && known; ++k)
+        for (int j = range[1][0]; j <= range[1][1] && known; ++j)
+          for (int i = range[0][0]; i <= range[0][1]; ++i)
+            if (map.owner(i, j, k) != rank) {
+              known = 0;
+              break;
+            }
+    }
+    return known == 1;
+  };
   std::vector<int> targets;
   for (std::size_t p = 0; p < owned_; ++p) {
     const std::array<double, 3> x = position(store, p);
     targets.clear();
+    if (!map.is_block()) {
+      const grid::CellIndex c = grid.cell_of(x);
+      const bool inside = x[0] >= grid.face_position(0, c.i) && x[0] <= grid.face_position(0, c.i + 1) &&
+                          x[1] >= grid.face_position(1, c.j) && x[1] <= grid.face_position(1, c.j + 1) &&
+                          x[2] >= grid.face_position(2, c.k) && x[2] <= grid.face_position(2, c.k + 1);
+      if (inside && interior_cell(c)) continue;  // outside the grid: the full search
+    }
     if (map.is_block()) {
       for (int r = 0; r < size; ++r)
         if (r != rank && within_distance(x, block_lo[static_cast<std::size_t>(r)], block_hi[static_cast<std::size_t>(r)], distance))
           targets.push_back(r);
     } else {
-      // The index range of cells that can be within distance, widened by one cell against
-      // round-off in the division; the exact test decides.
       std::array<int, 3> lo{}, hi{};
       for (int a = 0; a < 3; ++a) {
         const auto s = static_cast<std::size_t>(a);
-        const double h = grid.spacing(a), base = grid.box().lo[s];
-        const double l = std::floor((x[s] - distance - base) / h) - 1.0, u = std::floor((x[s] + distance - base) / h) + 1.0;
-        lo[s] = static_cast<int>(std::clamp(l, 0.0, static_cast<double>(n[s] - 1)));
-        hi[s] = static_cast<int>(std::clamp(u, 0.0, static_cast<double>(n[s] - 1)));
+        const std::array<int, 2> r = reach(a, x[s], x[s]);
+        lo[s] = r[0];
+        hi[s] = r[1];
       }
       for (int k = lo[2]; k <= hi[2]; ++k)
         for (int j = lo[1]; j <= hi[1]; ++j)
