@@ -104,14 +104,19 @@ GhostParticles::GhostParticles(MPI_Comm comm, const OwnershipMap& map, const gri
     }
   }
   const std::array<int, 3> n = grid.cells();
-  // The index range of cells that can be within distance of [lo, hi] along axis a, widened by one
-  // cell against round-off in the division (the exact test decides).
-  auto reach = [&](int a, double lo, double hi) {
-    const auto s = static_cast<std::size_t>(a);
-    const double h = grid.spacing(a), base = grid.box().lo[s];
-    const double l = std::floor((lo - distance - base) / h) - 1.0, u = std::floor((hi + distance - base) / h) + 1.0;
-    return std::array<int, 2>{static_cast<int>(std::clamp(l, 0.0, static_cast<double>(n[s] - 1))),
-                              static_cast<int>(std::clamp(u, 0.0, static_cast<double>(n[s] - 1)))};
+  // The index range along axis a of the cells within distance of [lo, hi] on that axis, walked
+  // out from cell `start` with the per-axis term of within_distance (the same expression), so
+  // every cell within_distance accepts is in it.
+  const double d2 = distance * distance;
+  auto reach = [&](int a, int start, double lo, double hi) {
+    auto in_reach = [&](int m) {
+      const double out = std::max({grid.face_position(a, m) - hi, 0.0, lo - grid.face_position(a, m + 1)});
+      return out * out <= d2;
+    };
+    int first = start, last = start;
+    while (first > 0 && in_reach(first - 1)) --first;
+    while (last + 1 < n[static_cast<std::size_t>(a)] && in_reach(last + 1)) ++last;
+    return std::array<int, 2>{first, last};
   };
   // Per cell, once (METIS maps): whether every cell within reach of any point of it is this
   // rank's. A particle inside such a cell has a sub-range of the cell's, so no target: most
@@ -123,7 +128,7 @@ GhostParticles::GhostParticles(MPI_Comm comm, const OwnershipMap& map, const gri
       const int at[3] = {c.i, c.j, c.k};
       std::array<std::array<int, 2>, 3> range{};
       for (int a = 0; a < 3; ++a)
-        range[static_cast<std::size_t>(a)] = reach(a, grid.face_position(a, at[a]), grid.face_position(a, at[a] + 1));
+        range[static_cast<std::size_t>(a)] = reach(a, at[a], grid.face_position(a, at[a]), grid.face_position(a, at[a] + 1));
       known = 1;
       for (int k = range[2][0]; k <= range[2][1] && known; ++k)
         for (int j = range[1][0]; j <= range[1][1] && known; ++j)
@@ -139,8 +144,9 @@ GhostParticles::GhostParticles(MPI_Comm comm, const OwnershipMap& map, const gri
   for (std::size_t p = 0; p < owned_; ++p) {
     const std::array<double, 3> x = position(store, p);
     targets.clear();
+    grid::CellIndex c{};
     if (!map.is_block()) {
-      const grid::CellIndex c = grid.cell_of(x);
+      c = grid.cell_of(x);
       const bool inside = x[0] >= grid.face_position(0, c.i) && x[0] <= grid.face_position(0, c.i + 1) &&
                           x[1] >= grid.face_position(1, c.j) && x[1] <= grid.face_position(1, c.j + 1) &&
                           x[2] >= grid.face_position(2, c.k) && x[2] <= grid.face_position(2, c.k + 1);
@@ -154,7 +160,7 @@ GhostParticles::GhostParticles(MPI_Comm comm, const OwnershipMap& map, const gri
       std::array<int, 3> lo{}, hi{};
       for (int a = 0; a < 3; ++a) {
         const auto s = static_cast<std::size_t>(a);
-        const std::array<int, 2> r = reach(a, x[s], x[s]);
+        const std::array<int, 2> r = reach(a, c[a], x[s], x[s]);
         lo[s] = r[0];
         hi[s] = r[1];
       }
