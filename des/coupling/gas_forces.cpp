@@ -29,16 +29,24 @@ void GasParticleCoupling::prepare(ParticleStore& particles) {
   update_particle_fields(particles);
 }
 
+// Several ranks: the owned rows only. The ghost copies after them get no gas force (their owners
+// integrate them, and the DEM sends only their pair reactions back) and deposit nothing.
+std::size_t GasParticleCoupling::coupled_rows(const ParticleStore& particles) const {
+  return scope_ ? std::min(scope_.owned_rows(), particles.size()) : particles.size();
+}
+
 void GasParticleCoupling::compute_weights(const ParticleStore& particles) {
+  const std::size_t rows = coupled_rows(particles);
   weights_.compute(grid_, settings_.interpolation, particles.real(Real::X), particles.real(Real::Y),
-                   particles.real(Real::Z), particles.size());
+                   particles.real(Real::Z), rows);
   binned_generation_ = particles.layout_generation();
   binned_size_ = particles.size();
+  binned_rows_ = rows;
 }
 
 void GasParticleCoupling::update_particle_fields(const ParticleStore& particles) {
-  const std::size_t n = particles.size();
   compute_weights(particles);
+  const std::size_t n = binned_rows_;
   scratch_volume_.resize(n);
   const double* r = particles.real(Real::Radius);
   for (std::size_t p = 0; p < n; ++p) scratch_volume_[p] = kFourThirdsPi * r[p] * r[p] * r[p];
@@ -49,7 +57,7 @@ void GasParticleCoupling::update_particle_fields(const ParticleStore& particles)
   }
   // Several ranks: the owned particles' volumes, summed over the ranks, then ε_s and ε_g from the
   // sum (the same bits on every rank, so every rank reports the same cells).
-  const std::size_t rows = scope_.owned_rows();
+  const std::size_t rows = n;  // the owned rows (coupled_rows)
   deposit(weights_, use_.volume_deposit, scratch_volume_.data(), eps_s_, rows);
   scope_.sum_over_ranks(eps_s_);
   if (!finish_volume_fractions(grid_, settings_.epg_clip, eps_s_, eps_g_, report_)) return;
@@ -61,7 +69,9 @@ void GasParticleCoupling::update_particle_fields(const ParticleStore& particles)
 }
 
 void GasParticleCoupling::ensure_binned(const ParticleStore& particles) {
-  if (particles.layout_generation() == binned_generation_ && particles.size() == binned_size_) return;
+  if (particles.layout_generation() == binned_generation_ && particles.size() == binned_size_ &&
+      coupled_rows(particles) == binned_rows_)
+    return;
   // Several ranks: a re-sort or migration moves rows, not particles, so the summed ε_s stands; the
   // sum is collective and this may run on one rank only (at its forces), hence weights only.
   if (scope_)
@@ -73,7 +83,7 @@ void GasParticleCoupling::ensure_binned(const ParticleStore& particles) {
 void GasParticleCoupling::particle_forces(ParticleStore& particles, const GasFields& gas, bool add, bool hold) {
   if (!prepared_) throw std::logic_error("GasParticleCoupling::prepare was not called");
   ensure_binned(particles);
-  const std::size_t n = particles.size();
+  const std::size_t n = binned_rows_;
   const double* x_v[3] = {particles.real(Real::VX), particles.real(Real::VY), particles.real(Real::VZ)};
   double* f[3] = {particles.real(Real::FX), particles.real(Real::FY), particles.real(Real::FZ)};
   const double* radius = particles.real(Real::Radius);
@@ -128,7 +138,7 @@ void GasParticleCoupling::gas_exchange(ParticleStore& particles, const GasFields
   const double* v[3] = {particles.real(Real::VX), particles.real(Real::VY), particles.real(Real::VZ)};
   const double* fgp = particles.column(fgp_col_);
   // Several ranks: the owned rows only, then the sum over the ranks (DepositionScope).
-  const std::size_t rows = scope_ ? std::min(scope_.owned_rows(), particles.size()) : particles.size();
+  const std::size_t rows = coupled_rows(particles);
   for (std::size_t p = 0; p < rows; ++p) {
     const double a = fgp[p] * inv_vol;
     if (!use_.drag_deposit) {
@@ -165,7 +175,7 @@ void GasParticleCoupling::begin_fluid_step(ParticleStore& particles, const GasFi
     if (!fgp_fresh_) particle_forces(particles, gas, false, false);
     // DRAG_FC = F_gp (u_g@p - v_p) - V_p ∇p@p with the F_gp of the gas side (drag_gs_des1.f,
     // calc_pg_grad.f), held over the substeps.
-    const std::size_t n = particles.size();
+    const std::size_t n = binned_rows_;
     const double* v[3] = {particles.real(Real::VX), particles.real(Real::VY), particles.real(Real::VZ)};
     const double* radius = particles.real(Real::Radius);
     const double* fgp = particles.column(fgp_col_);
@@ -189,7 +199,7 @@ void GasParticleCoupling::add_particle_forces(ParticleStore& particles, const Ga
     return;
   }
   // calc_drag_des.f: FC += DRAG_FC (a column, so it survives the DEM's re-sorting).
-  const std::size_t n = particles.size();
+  const std::size_t n = coupled_rows(particles);
   for (int d = 0; d < 3; ++d) {
     double* f = particles.real(static_cast<Real>(static_cast<std::size_t>(Real::FX) + static_cast<std::size_t>(d)));
     const double* held = particles.column(dragfc_col_[static_cast<std::size_t>(d)]);

@@ -125,6 +125,7 @@ class GasParticleCoupling {
 
   // The weights of every row (owned and ghost) for the current positions, without deposition.
   void compute_weights(const ParticleStore& particles);
+  std::size_t coupled_rows(const ParticleStore& particles) const;
 
   Grid grid_;
   CouplingSettings settings_;
@@ -137,6 +138,7 @@ class GasParticleCoupling {
   VolumeFractionReport report_;
   std::uint64_t binned_generation_ = ~std::uint64_t{0};
   std::size_t binned_size_ = 0;
+  std::size_t binned_rows_ = 0;  // rows the weights cover (coupled_rows)
   bool fgp_fresh_ = false;  // gas_exchange ran since the last begin_fluid_step
   std::size_t fgp_col_ = 0;
   std::array<std::size_t, 3> dragfc_col_{};

@@ -163,10 +163,18 @@ TEST_P(DepositionScopeTest, OwnedRowsSummedOverTheRanksGiveTheSerialDeposit) {
   for (std::size_t i = 0; i < owned[0]; ++i) owned_reversed[i] = static_cast<std::uint32_t>(owned[0] - 1 - i);
   for (std::size_t i = owned[0]; i < owned_reversed.size(); ++i) owned_reversed[i] = static_cast<std::uint32_t>(i);
   stores[0].permute(owned_reversed);
+  double* fz = stores[0].real(Real::FZ);
+  std::fill(fz, fz + stores[0].size(), 0.0);
   c0.begin_fluid_step(stores[0], gas.fields(c0.eps_g()));
   c0.add_particle_forces(stores[0], gas.fields(c0.eps_g()));
   EXPECT_EQ(call, 2u);
-  EXPECT_EQ(c0.weights().size(), stores[0].size());
+  // Only the owned rows are coupled: the ghost copies get no gas force (their owners have it).
+  EXPECT_EQ(c0.weights().size(), owned[0]);
+  std::size_t pushed = 0, ghost_forces = 0;
+  for (std::size_t p = 0; p < owned[0]; ++p) pushed += fz[p] != 0.0 ? 1 : 0;
+  for (std::size_t p = owned[0]; p < stores[0].size(); ++p) ghost_forces += fz[p] != 0.0 ? 1 : 0;
+  EXPECT_EQ(pushed, owned[0]);
+  EXPECT_EQ(ghost_forces, 0u);
 }
 
 // Without the scope every row deposits: the two ranks' deposits, ghosts included, add up to more
