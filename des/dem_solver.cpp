@@ -697,6 +697,7 @@ bool DemSolver::advance(double t, double dt, const std::array<double, 3>& gravit
       if (has_copy_rows()) {
         // A rank whose events failed still takes part, so that its peers stop with it.
         hooks.start_pair_force_exchange(!delivered);
+        if (delivered) hooks.while_pair_forces_travel();
         if (!hooks.finish_pair_force_exchange()) return false;
       }
       if (!delivered) return false;

@@ -57,6 +57,12 @@ class DesHooks {
   // (Open MPI progresses a non-blocking collective only inside MPI calls).
   virtual void progress_pair_force_exchange() {}
   virtual bool finish_pair_force_exchange() { return true; }
+  // Between start and finish when the sweep is not fused (usr1_des acts, e.g. CFD-DEM): forces
+  // on the own rows (not the copies) that do not depend on the pair forces (the gas forces), added
+  // while the reactions travel. A rank that finished its pairs first then works instead of
+  // waiting, and the wait at finish is for the two stages' imbalance together (a rank with more
+  // contacts but fewer particles). Whatever it adds is not added again at usr1_des.
+  virtual void while_pair_forces_travel() {}
 };
 
 struct DemSettings {

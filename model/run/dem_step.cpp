@@ -638,7 +638,8 @@ class DemStep final : public StepStage {
           return parallel_ ? parallel_->agree_before_substeps(ok) && ok : ok;
         }
         case des::DesCallPoint::Usr1:
-          if (link_) link_->add_particle_forces();
+          if (link_ && !gas_forces_added_) link_->add_particle_forces();
+          gas_forces_added_ = false;
           return services_.call_hooks(&usr::Module::usr1_des);
         case des::DesCallPoint::Usr2:
           if (link_ && !parallel_) link_->end_substep();
@@ -670,6 +671,13 @@ class DemStep final : public StepStage {
       if (parallel_) parallel_->progress_pair_force_exchange();
     }
     bool finish_pair_force_exchange() override { return !parallel_ || parallel_->finish_pair_force_exchange(*solver_); }
+    // CFD-DEM on N ranks: the gas forces (owned rows only, GasParticleCoupling) while the
+    // reactions travel, instead of at usr1_des just after them.
+    void while_pair_forces_travel() override {
+      if (!link_) return;
+      link_->add_particle_forces();
+      gas_forces_added_ = true;
+    }
     bool contact_events(std::span<const tfx_contact_event> events) override {
       return services_.deliver_contact_events(events.data(), events.size());
     }
@@ -678,6 +686,7 @@ class DemStep final : public StepStage {
     tfx_context& ctx_;
     StageServices& services_;
     CfdDemLink* link_;
+    bool gas_forces_added_ = false;  // this substep's, by while_pair_forces_travel
     parallel::DemParallel* parallel_;
     des::DemSolver* solver_;
   };
