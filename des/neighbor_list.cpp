@@ -2,10 +2,13 @@
 //
 // A build: bin every particle into a cell no smaller than the largest pair cutoff 2 r_max + skin
 // (counting sort, stable), optionally re-sort the particles in cell order through
-// ParticleStore::permute(), then for each particle i scan the 27 cells around its own and keep
-// every j > i with |x_i - x_j| < r_i + r_j + skin. A pair is found once (j > i), its row lists
-// the partners in increasing index. Cells outside the grid are skipped, never clamped, so a grid
-// one cell thick (a 2-D slab) visits each cell once; particles outside the search box are binned
+// ParticleStore::permute(), then keep every pair with |x_i - x_j| < r_i + r_j + skin among the
+// particles of touching cells, under its lower row i (j > i), each row listing its partners in
+// increasing index. Rows in cell order (the serial DEM) scan, per row, the half of the 27 cells
+// at or after their own; rows in any other order (the parallel DEM) go over the touching pairs
+// of cells once each and counting-sort the pairs found by row (build_pairs_by_cell_pairs). Both
+// give the same list. Cells outside the grid are skipped, never clamped, so a grid one cell
+// thick (a 2-D slab) visits each cell once; particles outside the search box are binned
 // into the edge cells, which is still exact because clamping never moves two particles' cell
 // coordinates further apart than they were.
 //
@@ -68,7 +71,8 @@ std::size_t NeighborList::bytes() const {
   auto held = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   std::size_t total = held(offsets_) + held(partners_) + held(x0_) + held(y0_) + held(z0_) + held(ids_) +
                       held(payload_widths_) + held(carry_keys_) + held(carry_values_) + held(table_keys_) +
-                      held(table_entries_) + held(cell_of_) + held(cell_start_) + held(cell_particles_);
+                      held(table_entries_) + held(cell_of_) + held(cell_start_) + held(cell_particles_) +
+                      held(slots_) + held(pair_buffer_);
   for (const auto& p : payloads_) total += held(p);
   return total;
 }
@@ -219,17 +223,21 @@ void NeighborList::restore_payloads() {
 
 void NeighborList::build_pairs(const ParticleStore& store) {
   const std::size_t n = store.size();
+  // In cell order (right after a sort, or when no particle changed order since) slot k of the
+  // cell table holds particle k, and j > i means slot > i: the rows of cells wholly before i's
+  // cell are skipped and the others start at slot i + 1 (a half stencil without a test per j).
+  bool in_cell_order = true;
+  for (std::size_t k = 0; k < n && in_cell_order; ++k) in_cell_order = cell_particles_[k] == k;
+  if (!in_cell_order) {
+    build_pairs_by_cell_pairs(store);
+    return;
+  }
   const double* x = store.real(Real::X);
   const double* y = store.real(Real::Y);
   const double* z = store.real(Real::Z);
   const double* r = store.real(Real::Radius);
   const double skin = settings_.skin;
   const std::uint32_t nx = cells_[0], ny = cells_[1], nz = cells_[2];
-  // In cell order (right after a sort, or when no particle changed order since) slot k of the
-  // cell table holds particle k, and j > i means slot > i: the rows of cells wholly before i's
-  // cell are skipped and the others start at slot i + 1 (a half stencil without a test per j).
-  bool in_cell_order = true;
-  for (std::size_t k = 0; k < n && in_cell_order; ++k) in_cell_order = cell_particles_[k] == k;
 
   offsets_.resize(n + 1);
   offsets_[0] = 0;
@@ -251,60 +259,157 @@ void NeighborList::build_pairs(const ParticleStore& store) {
     // cell order only those at or after i's, (cy, cz), (cy + 1, cz) and the three of cz + 1.
     std::uint32_t rows_y[9], rows_z[9];
     unsigned rows = 0;
-    if (in_cell_order) {
-      rows_y[rows] = cy;
+    rows_y[rows] = cy;
+    rows_z[rows++] = cz;
+    if (cy + 1 < ny) {
+      rows_y[rows] = cy + 1;
       rows_z[rows++] = cz;
-      if (cy + 1 < ny) {
-        rows_y[rows] = cy + 1;
-        rows_z[rows++] = cz;
-      }
-      if (z_hi != cz)
-        for (std::uint32_t ky = y_lo; ky <= y_hi; ++ky) {
-          rows_y[rows] = ky;
-          rows_z[rows++] = z_hi;
-        }
-    } else {
-      for (std::uint32_t kz = cz > 0 ? cz - 1 : 0; kz <= z_hi; ++kz)
-        for (std::uint32_t ky = y_lo; ky <= y_hi; ++ky) {
-          rows_y[rows] = ky;
-          rows_z[rows++] = kz;
-        }
     }
+    if (z_hi != cz)
+      for (std::uint32_t ky = y_lo; ky <= y_hi; ++ky) {
+        rows_y[rows] = ky;
+        rows_z[rows++] = z_hi;
+      }
     for (unsigned q = 0; q < rows; ++q) {
       const std::size_t base = static_cast<std::size_t>(nx) * (rows_y[q] + static_cast<std::size_t>(ny) * rows_z[q]);
       std::uint32_t begin = cell_start_[base + x_lo];
       const std::uint32_t end = cell_start_[base + x_hi + 1];
-      if (in_cell_order) {
-        if (begin <= i) begin = static_cast<std::uint32_t>(i + 1);
-        for (std::uint32_t j = begin; j < end; ++j) {
-          const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-          const double cut = ri + r[j];
-          if (dx * dx + dy * dy + dz * dz < cut * cut) partners_.push_back(j);
-        }
-      } else {
-        for (std::uint32_t k = begin; k < end; ++k) {
-          const std::uint32_t j = cell_particles_[k];
-          if (j <= i) continue;
-          const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-          const double cut = ri + r[j];
-          if (dx * dx + dy * dy + dz * dz < cut * cut) partners_.push_back(j);
-        }
+      if (begin <= i) begin = static_cast<std::uint32_t>(i + 1);
+      for (std::uint32_t j = begin; j < end; ++j) {
+        const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+        const double cut = ri + r[j];
+        if (dx * dx + dy * dy + dz * dz < cut * cut) partners_.push_back(j);
       }
     }
-    // Partners in increasing index (already so in cell order).
-    auto first = partners_.begin() + static_cast<std::ptrdiff_t>(row);
-    if (!in_cell_order && !std::is_sorted(first, partners_.end())) std::sort(first, partners_.end());
     if (lower_id_only_) {
       // Copies sit after the own rows: the pairs with a copy of a lower id are the other rank's.
       const std::int64_t id_i = ids_[i];
       const std::size_t own = paired_rows_;
-      partners_.erase(std::remove_if(first, partners_.end(),
+      partners_.erase(std::remove_if(partners_.begin() + static_cast<std::ptrdiff_t>(row), partners_.end(),
                                      [&](std::uint32_t j) { return j >= own && ids_[j] < id_i; }),
                       partners_.end());
     }
     if (partners_.size() >= std::numeric_limits<std::uint32_t>::max())
       throw std::length_error("NeighborList: more than 2^32 - 1 pairs");
     offsets_[i + 1] = static_cast<std::uint32_t>(partners_.size());
+  }
+}
+
+// Rows in any order (the parallel DEM's): a half stencil over cells, not over rows. Each
+// unordered pair of cells that touch (a cell with itself and with its 13 forward neighbours
+// (+1, 0, 0), (-1..1, +1, 0), (-1..1, -1..1, +1); neighbours outside the grid skipped, so a grid
+// one cell thick still meets each pair of cells once) is scanned once, on copies of the
+// particles in slot order (contiguous, so the scan does not chase random rows). A pair (a, b)
+// found is listed under min(a, b) with partner max(a, b), with the distance computed exactly as
+// the in-order path and the former per-row scan compute it (the lower row's r + skin first:
+// floating-point addition is not associative), so the list is the same pair for pair.
+// The pairs are gathered as (lower row, partner) keys, then counted per row into offsets_ and
+// scattered into partners_ in gather order; each row is then sorted in place. A row holds a few
+// dozen partners at most (the particles within one cutoff), in L1 while it is sorted, so an
+// insertion sort costs less than a second stable scatter over the whole pair array (an LSD
+// radix sort by partner then by row), which would write every pair at a random place twice.
+void NeighborList::build_pairs_by_cell_pairs(const ParticleStore& store) {
+  const std::size_t n = store.size();
+  const double* x = store.real(Real::X);
+  const double* y = store.real(Real::Y);
+  const double* z = store.real(Real::Z);
+  const double* r = store.real(Real::Radius);
+  const double skin = settings_.skin;
+  const std::uint32_t nx = cells_[0], ny = cells_[1], nz = cells_[2];
+  const std::size_t paired = paired_rows_;
+  const bool lower_id_only = lower_id_only_;
+
+  slots_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t p = cell_particles_[k];
+    slots_[k] = SlotParticle{x[p], y[p], z[p], r[p], p};
+  }
+  const SlotParticle* slot = slots_.data();
+  const std::int64_t* ids = ids_.data();
+  pair_buffer_.clear();
+  // Tests slot a against slots [begin, end) (b > a in slot order when both are in one cell). A
+  // pair of two rows from paired_rows_ on is never listed: when a is such a row, the other one
+  // is tested first, before any arithmetic (the old row scan never looked at those pairs).
+  auto scan = [&](const SlotParticle& a, std::uint32_t begin, std::uint32_t end) {
+    const bool a_paired = a.row < paired;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const SlotParticle& b = slot[k];
+      if (!a_paired && b.row >= paired) continue;
+      const bool a_lower = a.row < b.row;
+      const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;  // sign does not change dx * dx
+      const double cut = a_lower ? (a.r + skin) + b.r : (b.r + skin) + a.r;
+      if (dx * dx + dy * dy + dz * dz < cut * cut) {
+        const std::uint32_t lo = a_lower ? a.row : b.row, hi = a_lower ? b.row : a.row;
+        // The parallel DEM's rule: a pair of an own row and a copy (lo is always an own row)
+        // is listed only when the own particle has the lower id.
+        if (lower_id_only && hi >= paired && ids[hi] < ids[lo]) continue;
+        pair_buffer_.push_back(static_cast<std::uint64_t>(lo) << 32 | hi);
+      }
+    }
+  };
+  for (std::uint32_t cz = 0; cz < nz; ++cz)
+    for (std::uint32_t cy = 0; cy < ny; ++cy)
+      for (std::uint32_t cx = 0; cx < nx; ++cx) {
+        const std::size_t c = cx + static_cast<std::size_t>(nx) * (cy + static_cast<std::size_t>(ny) * cz);
+        const std::uint32_t c_begin = cell_start_[c], c_end = cell_start_[c + 1];
+        if (c_begin == c_end) continue;
+        // The forward neighbours as runs of contiguous cells along x, so of contiguous slots.
+        const std::uint32_t x_lo = cx > 0 ? cx - 1 : 0, x_hi = cx + 1 < nx ? cx + 1 : cx;
+        const std::uint32_t y_lo = cy > 0 ? cy - 1 : 0, y_hi = cy + 1 < ny ? cy + 1 : cy;
+        std::uint32_t run_begin[5], run_end[5];
+        unsigned runs = 0;
+        if (cx + 1 < nx) {
+          run_begin[runs] = cell_start_[c + 1];
+          run_end[runs++] = cell_start_[c + 2];
+        }
+        if (cy + 1 < ny) {
+          const std::size_t base = static_cast<std::size_t>(nx) * (cy + 1 + static_cast<std::size_t>(ny) * cz);
+          run_begin[runs] = cell_start_[base + x_lo];
+          run_end[runs++] = cell_start_[base + x_hi + 1];
+        }
+        if (cz + 1 < nz)
+          for (std::uint32_t ky = y_lo; ky <= y_hi; ++ky) {
+            const std::size_t base = static_cast<std::size_t>(nx) * (ky + static_cast<std::size_t>(ny) * (cz + 1));
+            run_begin[runs] = cell_start_[base + x_lo];
+            run_end[runs++] = cell_start_[base + x_hi + 1];
+          }
+        for (std::uint32_t k = c_begin; k < c_end; ++k) {
+          const SlotParticle& a = slot[k];
+          scan(a, k + 1, c_end);
+          for (unsigned q = 0; q < runs; ++q) scan(a, run_begin[q], run_end[q]);
+        }
+        if (pair_buffer_.size() >= std::numeric_limits<std::uint32_t>::max())
+          throw std::length_error("NeighborList: more than 2^32 - 1 pairs");
+      }
+
+  // Counting sort by lower row: offsets_[i] counts row i, then holds its first slot; the scatter
+  // advances it to the row's end (= the next row's first slot), and a shift by one gives the CSR.
+  offsets_.assign(n + 1, 0);
+  for (std::uint64_t key : pair_buffer_) ++offsets_[key >> 32];
+  std::uint32_t running = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t count = offsets_[i];
+    offsets_[i] = running;
+    running += count;
+  }
+  partners_.resize(pair_buffer_.size());
+  for (std::uint64_t key : pair_buffer_)
+    partners_[offsets_[key >> 32]++] = static_cast<std::uint32_t>(key);
+  std::copy_backward(offsets_.begin(), offsets_.begin() + static_cast<std::ptrdiff_t>(n), offsets_.end());
+  offsets_[0] = 0;
+  std::uint32_t* part = partners_.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t begin = offsets_[i], end = offsets_[i + 1];
+    if (end - begin > 32) {
+      std::sort(part + begin, part + end);
+      continue;
+    }
+    for (std::uint32_t s = begin + 1; s < end; ++s) {
+      const std::uint32_t v = part[s];
+      std::uint32_t t = s;
+      for (; t > begin && part[t - 1] > v; --t) part[t] = part[t - 1];
+      part[t] = v;
+    }
   }
 }
 

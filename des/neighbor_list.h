@@ -100,6 +100,7 @@ class NeighborList {
   void bin_particles(const ParticleStore& store);
   void collect_carried_payloads();
   void build_pairs(const ParticleStore& store);
+  void build_pairs_by_cell_pairs(const ParticleStore& store);  // rows not in cell order
   void restore_payloads();
 
   Settings settings_;
@@ -135,6 +136,14 @@ class NeighborList {
   std::vector<std::uint32_t> cell_of_;
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> cell_particles_;
+  // Rows not in cell order: the particles copied in cell order (position, radius, row), and the
+  // pairs found as (lower row << 32 | partner) before the counting sort into offsets_/partners_.
+  struct SlotParticle {
+    double x, y, z, r;
+    std::uint32_t row;
+  };
+  std::vector<SlotParticle> slots_;
+  std::vector<std::uint64_t> pair_buffer_;
 };
 
 }  // namespace tribofix::des

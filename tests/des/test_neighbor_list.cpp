@@ -10,6 +10,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -159,6 +160,133 @@ TEST(NeighborList, PairsWithCopiesOnlyUnderTheLowerId) {
   }
   for (const IdPair& p : got) EXPECT_TRUE((all.sure.count(p) || all.borderline.count(p)) && kept(p));
   EXPECT_GT(cross, 100u);  // the rule was exercised
+}
+
+// The exact CSR arrays the rules give, in O(N^2): row i < paired lists every j > i with
+// dx² + dy² + dz² < (r_i + skin + r_j)² (the list's expression, so the same pairs bit for bit),
+// in increasing j; with lower_id_only, a copy j >= paired only when id_j >= id_i. Pairs in cells
+// that do not touch are at least one cell width (>= the largest cutoff) apart, so the list's
+// cell search does not change the set.
+struct Csr {
+  std::vector<std::uint32_t> offsets, partners;
+};
+Csr reference_csr(const ParticleStore& store, double skin, std::size_t paired, bool lower_id_only) {
+  const double *x = store.real(Real::X), *y = store.real(Real::Y), *z = store.real(Real::Z);
+  const double* r = store.real(Real::Radius);
+  const std::int64_t* id = store.integer(Int::Id);
+  Csr out;
+  out.offsets.push_back(0);
+  for (std::size_t i = 0; i < store.size(); ++i) {
+    for (std::size_t j = i + 1; j < store.size() && i < paired; ++j) {
+      const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+      const double cut = r[i] + skin + r[j];
+      if (!(dx * dx + dy * dy + dz * dz < cut * cut)) continue;
+      if (lower_id_only && j >= paired && id[j] < id[i]) continue;
+      out.partners.push_back(static_cast<std::uint32_t>(j));
+    }
+    out.offsets.push_back(static_cast<std::uint32_t>(out.partners.size()));
+  }
+  return out;
+}
+
+void shuffle_rows(ParticleStore& store, unsigned seed) {
+  std::vector<std::uint32_t> order(store.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+  store.permute(order);
+}
+
+// Rows not in cell order (the parallel DEM's case: sort interval 0, so the list never re-sorts)
+// give exactly the CSR arrays of the rules, row by row and partner by partner, whatever the
+// paired rows and the lower-id rule; in a cube with particles on cell corners, faces and outside
+// the box, in slabs one cell thick (in z, and in y and z), and in a degenerate box (one cell).
+TEST(NeighborList, ShuffledRowsGiveTheExactCsrOfTheRules) {
+  struct Case {
+    const char* name;
+    ParticleStore store;
+    SearchBox box;
+    double skin;
+  };
+  std::vector<Case> cases;
+  {
+    const double length = 1e-2, r_min = 1.5e-4, skin = 3e-5;
+    ParticleStore store = random_packing(2500, length, r_min, skin, 21u);
+    // Non-finite positions and radius: never paired.
+    store.add(std::numeric_limits<double>::quiet_NaN(), 5e-3, 5e-3, r_min, 2500.0, 1);
+    store.add(5e-3, std::numeric_limits<double>::infinity(), 5e-3, r_min, 2500.0, 1);
+    const std::size_t nan_radius = store.add(5e-3, 5e-3, 5e-3, r_min, 2500.0, 1);
+    store.real(Real::Radius)[nan_radius] = std::numeric_limits<double>::quiet_NaN();
+    cases.push_back({"cube with particles outside", std::move(store), cube(length), skin});
+  }
+  for (int thin_axes : {1, 2}) {
+    const double r = 1e-4, skin = 2e-5, length = 5e-3;
+    ParticleStore store;
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> pos(0.0, length), thin(0.0, r), rad(0.5 * r, r);
+    for (int k = 0; k < 1500; ++k)
+      store.add(pos(rng), thin_axes == 2 ? thin(rng) : pos(rng), thin(rng), rad(rng), 2500.0, 1);
+    // A few outside the slab on either side of its thin axis.
+    for (int k = 0; k < 40; ++k) store.add(pos(rng), pos(rng), k % 2 ? -thin(rng) : 2.0 * r + thin(rng), r, 2500.0, 1);
+    const SearchBox box{{0.0, 0.0, 0.0}, {length, thin_axes == 2 ? 2.0 * r : length, 2.0 * r}};
+    cases.push_back({thin_axes == 1 ? "slab one cell thick in z" : "slab one cell thick in y and z", store, box, skin});
+    if (thin_axes == 1)
+      cases.push_back({"degenerate box", std::move(store), SearchBox{{0.0, 0.0, 0.0}, {length, length, 0.0}}, skin});
+  }
+  {
+    // Pairs at the rounding edge of the cutoff: (r_a + skin) + r_b and (r_b + skin) + r_a differ
+    // by one ulp and the distance is the smaller one, so a pair is listed exactly when the lower
+    // row's radius comes first (the expression of the list). Each pair straddles a cell face
+    // (a in x cell 1, b in x cell 2), so the cell scan meets b from a whatever their rows.
+    const double skin = 2e-5;
+    std::mt19937_64 rng(13);
+    std::uniform_real_distribution<double> rad(1e-4, 2e-4);
+    ParticleStore store;
+    const double c_max = 2.0 * 2e-4 + skin;  // the grid's cutoff at most
+    for (int k = 0; k < 400;) {
+      const double ra = rad(rng), rb = rad(rng);
+      const double c1 = (ra + skin) + rb, c2 = (rb + skin) + ra;
+      const double dx = std::min(c1, c2), c_hi = std::max(c1, c2);
+      if (c1 == c2 || !(dx * dx < c_hi * c_hi)) continue;
+      const double y = (k % 20) * 3.0 * c_max, z = (k / 20) * 3.0 * c_max;
+      store.add(0.0, y, z, ra, 2500.0, 1);
+      store.add(dx, y, z, rb, 2500.0, 1);
+      ++k;
+    }
+    double r_max = 0.0;
+    for (std::size_t i = 0; i < store.size(); ++i) r_max = std::max(r_max, store.real(Real::Radius)[i]);
+    const double cutoff = 2.0 * r_max + skin, face = 0.5 * (2.0 * 1e-4 + skin);  // below every dx
+    // Four cells of 1.1 cutoffs along x, the middle face at x = face.
+    const SearchBox box{{face - 2.2 * cutoff, 0.0, 0.0}, {face + 2.2 * cutoff, 60.0 * c_max, 60.0 * c_max}};
+    cases.push_back({"pairs at the rounding edge", std::move(store), box, skin});
+  }
+  for (Case& c : cases) {
+    shuffle_rows(c.store, 5u);
+    const std::size_t n = c.store.size();
+    for (std::size_t paired : {n, n / 2, n - n / 5, std::size_t{0}, std::size_t{7}}) {
+      for (bool lower_id_only : {false, true}) {
+        SCOPED_TRACE(std::string(c.name) + ", paired rows " + std::to_string(paired) +
+                     (lower_id_only ? ", lower id only" : ""));
+        NeighborList list({c.skin, 0, 0});
+        if (paired != n || lower_id_only) list.set_paired_rows(paired, lower_id_only);
+        list.build(c.store, c.box);
+        list.build(c.store, c.box);  // a second build into the kept buffers gives the same
+        const Csr want = reference_csr(c.store, c.skin, paired, lower_id_only);
+        const std::vector<std::uint32_t> offsets(list.offsets().begin(), list.offsets().end());
+        const std::vector<std::uint32_t> partners(list.partners().begin(), list.partners().end());
+        EXPECT_EQ(offsets, want.offsets);
+        EXPECT_EQ(partners, want.partners);
+        const bool edge = std::string(c.name) == "pairs at the rounding edge";
+        if (edge && paired == n && !lower_id_only) {
+          // Sensitive: some pairs are listed, some not (the order of the sum decides).
+          EXPECT_GT(want.partners.size(), n / 8);
+          EXPECT_LT(want.partners.size(), 3 * n / 8);
+        }
+        if (!edge && paired == n / 2) {
+          EXPECT_GT(want.partners.size(), n / 2);  // the case has pairs to find
+        }
+      }
+    }
+  }
 }
 
 TEST(NeighborList, DenseLatticeWithTouchingNeighbours) {
