@@ -306,8 +306,12 @@ void NeighborList::build_pairs(const ParticleStore& store) {
 // The pairs are gathered as (lower row, partner) keys, then counted per row into offsets_ and
 // scattered into partners_ in gather order; each row is then sorted in place. A row holds a few
 // dozen partners at most (the particles within one cutoff), in L1 while it is sorted, so an
-// insertion sort costs less than a second stable scatter over the whole pair array (an LSD
-// radix sort by partner then by row), which would write every pair at a random place twice.
+// insertion sort needs no second buffer and no second pass over the pair array. Measured
+// against a stable two-pass scatter (by partner, then by row) in thread CPU time, scatter + sort
+// per build on the bench/neighbor_list_build beds: rows as the parallel DEM holds them (spatially
+// coherent) 0.25 against 0.19-0.23 ms at 20k particles, 1.5-1.7 against 1.6-1.75 ms at 120k: a
+// tie; rows shuffled at random 0.43 against 0.30 and 2.7-2.9 against 2.3 ms. The pair search
+// itself takes 1.6-2 and 8-10 ms, so the tie goes to the variant without the extra buffers.
 void NeighborList::build_pairs_by_cell_pairs(const ParticleStore& store) {
   const std::size_t n = store.size();
   const double* x = store.real(Real::X);
@@ -337,9 +341,14 @@ void NeighborList::build_pairs_by_cell_pairs(const ParticleStore& store) {
       if (!a_paired && b.row >= paired) continue;
       const bool a_lower = a.row < b.row;
       const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;  // sign does not change dx * dx
-      const double cut = a_lower ? (a.r + skin) + b.r : (b.r + skin) + a.r;
-      if (dx * dx + dy * dy + dz * dz < cut * cut) {
-        const std::uint32_t lo = a_lower ? a.row : b.row, hi = a_lower ? b.row : a.row;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      // Both orders of the sum and a select without a branch: with rows in random order which
+      // particle is the lower row is a coin toss, and a branch on it costs more than the sum
+      // (shuffled 20k bed: 2.7 against 3.3 ms a build).
+      const double cut_a = (a.r + skin) + b.r, cut_b = (b.r + skin) + a.r;
+      const bool hit = (a_lower & (d2 < cut_a * cut_a)) | (!a_lower & (d2 < cut_b * cut_b));
+      if (hit) {
+        const std::uint32_t lo = std::min(a.row, b.row), hi = std::max(a.row, b.row);
         // The parallel DEM's rule: a pair of an own row and a copy (lo is always an own row)
         // is listed only when the own particle has the lower id.
         if (lower_id_only && hi >= paired && ids[hi] < ids[lo]) continue;

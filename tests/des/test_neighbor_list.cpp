@@ -269,7 +269,11 @@ TEST(NeighborList, ShuffledRowsGiveTheExactCsrOfTheRules) {
         NeighborList list({c.skin, 0, 0});
         if (paired != n || lower_id_only) list.set_paired_rows(paired, lower_id_only);
         list.build(c.store, c.box);
-        list.build(c.store, c.box);  // a second build into the kept buffers gives the same
+        const std::size_t bytes = list.bytes();
+        const std::uint32_t* held = list.partners().data();
+        list.build(c.store, c.box);  // a second build, into the kept buffers, gives the same
+        EXPECT_EQ(list.bytes(), bytes);
+        EXPECT_EQ(list.partners().data(), held);
         const Csr want = reference_csr(c.store, c.skin, paired, lower_id_only);
         const std::vector<std::uint32_t> offsets(list.offsets().begin(), list.offsets().end());
         const std::vector<std::uint32_t> partners(list.partners().begin(), list.partners().end());
