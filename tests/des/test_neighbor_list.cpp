@@ -259,6 +259,21 @@ TEST(NeighborList, ShuffledRowsGiveTheExactCsrOfTheRules) {
     const SearchBox box{{face - 2.2 * cutoff, 0.0, 0.0}, {face + 2.2 * cutoff, 60.0 * c_max, 60.0 * c_max}};
     cases.push_back({"pairs at the rounding edge", std::move(store), box, skin});
   }
+  {
+    // Large particles among many small ones: rows of far more than a few dozen partners.
+    const double skin = 2e-5;
+    ParticleStore store;
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> pos(0.0, 4e-3), u(-1.0, 1.0);
+    for (int big = 0; big < 4; ++big) {
+      const double cx = 1e-3 + 2e-3 * (big % 2), cy = 1e-3 + 2e-3 * (big / 2);
+      store.add(cx, cy, 1e-3, 5e-4, 2500.0, 1);
+      for (int k = 0; k < 300; ++k)  // all within the large one's cutoff (sqrt(3) 3e-4 < 5.4e-4)
+        store.add(cx + 3e-4 * u(rng), cy + 3e-4 * u(rng), 1e-3 + 3e-4 * u(rng), 2e-5, 2500.0, 1);
+    }
+    for (int k = 0; k < 400; ++k) store.add(pos(rng), pos(rng), 2e-3 + 2e-3 * 0.5 * (1.0 + u(rng)), 2e-5, 2500.0, 1);
+    cases.push_back({"long rows", std::move(store), cube(4e-3), skin});
+  }
   for (Case& c : cases) {
     shuffle_rows(c.store, 5u);
     const std::size_t n = c.store.size();
@@ -280,12 +295,17 @@ TEST(NeighborList, ShuffledRowsGiveTheExactCsrOfTheRules) {
         EXPECT_EQ(offsets, want.offsets);
         EXPECT_EQ(partners, want.partners);
         const bool edge = std::string(c.name) == "pairs at the rounding edge";
+        if (std::string(c.name) == "long rows" && paired == n && !lower_id_only) {
+          std::uint32_t longest = 0;
+          for (std::size_t i = 0; i < n; ++i) longest = std::max(longest, want.offsets[i + 1] - want.offsets[i]);
+          EXPECT_GT(longest, 64u);  // the rows the per-row insertion sort hands to std::sort
+        }
         if (edge && paired == n && !lower_id_only) {
           // Sensitive: some pairs are listed, some not (the order of the sum decides).
           EXPECT_GT(want.partners.size(), n / 8);
           EXPECT_LT(want.partners.size(), 3 * n / 8);
         }
-        if (!edge && paired == n / 2) {
+        if (!edge && std::string(c.name) != "long rows" && paired == n / 2) {
           EXPECT_GT(want.partners.size(), n / 2);  // the case has pairs to find
         }
       }
