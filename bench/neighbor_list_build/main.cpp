@@ -3,14 +3,18 @@
 // of rows moved first and one layer of copies appended, paired with set_paired_rows(own, true)
 // (the shape of the parallel DEM's rows: owned rows sorted by its own key, the rows that are
 // ghosts elsewhere first, the ghosts after the owned rows); (c) in the list's own cell order (the
-// serial DEM's path). Prints a hash of the CSR arrays, so that two builds of the code can be
-// checked to give the same list. Usage: neighbor_list_build [n_side=28] [repeats=21]
+// serial DEM's path); (d) one rank's rows of the reduced Sippola bed at 2 ranks (a model of it:
+// the lower half of the settled lattice, the copies of the upper half's particles within one
+// cutoff appended). Prints the median wall and thread CPU times and a hash of the CSR arrays, so
+// that two builds of the code can be checked to give the same list.
+//   neighbor_list_build [n_side=28] [repeats=21]      (n_side 28: 20 384 particles in (a)-(c))
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -51,16 +55,34 @@ std::uint64_t hash_list(const NeighborList& list) {
   return h;
 }
 
-double median_build_ms(NeighborList& list, ParticleStore& store, const SearchBox& box, int repeats) {
-  std::vector<double> ms;
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+// Median wall time of `repeats` builds after two warm-up ones, and the median thread CPU time
+// (on shared cores the CPU time is the steadier of the two: it leaves out the time descheduled).
+struct Timing {
+  double wall_ms, cpu_ms;
+};
+Timing median_build_ms(NeighborList& list, ParticleStore& store, const SearchBox& box, int repeats) {
+  std::vector<double> wall, cpu;
   for (int k = 0; k < repeats + 2; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_ms();
     list.build(store, box);
+    const double c1 = thread_cpu_ms();
     const auto t1 = std::chrono::steady_clock::now();
-    if (k >= 2) ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (k < 2) continue;
+    wall.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    cpu.push_back(c1 - c0);
   }
-  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-  return ms[ms.size() / 2];
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  return {median(wall), median(cpu)};
 }
 
 }  // namespace
@@ -103,11 +125,64 @@ int main(int argc, char** argv) {
       list.build(store, box);  // sorts into cell order once; the timed builds find it so
       list.set_sort_interval(0);
     }
-    const double ms = median_build_ms(list, store, box, repeats);
+    const Timing t = median_build_ms(list, store, box, repeats);
     static const char* names[] = {"shuffled", "other cell key", "in cell order"};
-    if (order == 1) std::printf("(%zu own rows, %zu copies) ", own, n - own);
-    std::printf("%-15s build %8.3f ms (median of %d)  pairs %zu  hash %016llx\n", names[order], ms, repeats,
-                list.pair_count(), static_cast<unsigned long long>(hash_list(list)));
+    std::printf("%-15s build %7.3f ms wall %7.3f ms cpu (medians of %d)  pairs %zu  hash %016llx", names[order],
+                t.wall_ms, t.cpu_ms, repeats, list.pair_count(), static_cast<unsigned long long>(hash_list(list)));
+    if (order == 1) std::printf("  (%zu own rows, %zu copies)", own, n - own);
+    std::printf("\n");
+  }
+  {
+    // The reduced Sippola column on one of 2 ranks: the domain 10 x 60 x 10 mm (y up), 276 um
+    // particles; the copies of the other rank's particles appended after the owned rows, the
+    // owned rows in the parallel DEM's order (its own cell key: cells of one cutoff, not the
+    // list's coarsened ones; the rows within one cutoff of the other rank first).
+    const double dp = 276e-6, sk = 5.52e-5, cutoff = dp + sk;
+    const SearchBox column{{0.0, 0.0, 0.0}, {0.010, 0.060, 0.010}};
+    // The deck's cubic lattice (spacing of 140 400 particles in 10 x 40 x 10 mm, IC_DES_RAND
+    // 0.3) filled from the bottom with the reduced 35 100: a bed about 10 mm high. This rank
+    // holds its lower half, the copies are the other rank's particles within one cutoff.
+    const double spacing = std::cbrt(0.010 * 0.040 * 0.010 / 140400.0);
+    const int side = static_cast<int>(0.010 / spacing);
+    const int layers = static_cast<int>(35100 / (side * side));
+    const double split = 0.5 * layers * spacing;
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> jitter(-0.15 * spacing, 0.15 * spacing);
+    ParticleStore store, copy_rows;
+    for (int k = 0; k < layers; ++k)
+      for (int j = 0; j < side; ++j)
+        for (int i = 0; i < side; ++i) {
+          const double px = (i + 0.5) * spacing + jitter(rng);
+          const double py = (k + 0.5) * spacing + jitter(rng);
+          const double pz = (j + 0.5) * spacing + jitter(rng);
+          if (py < split)
+            store.add(px, py, pz, 0.5 * dp, 2500.0, 1);
+          else if (py < split + cutoff)
+            copy_rows.add(px, py, pz, 0.5 * dp, 2500.0, 1);
+        }
+    const std::size_t own = store.size(), copies = copy_rows.size();
+    for (std::size_t k = 0; k < copies; ++k)
+      store.add(copy_rows.real(Real::X)[k], copy_rows.real(Real::Y)[k], copy_rows.real(Real::Z)[k], 0.5 * dp, 2500.0, 1);
+    const double* x = store.real(Real::X);
+    const double* y = store.real(Real::Y);
+    const double* z = store.real(Real::Z);
+    auto key = [&](std::uint32_t p) {
+      if (p >= own) return std::uint64_t{1} << 62 | p;  // copies after the owned rows, as received
+      const auto c = [&](double v) { return static_cast<std::uint64_t>(v / cutoff); };
+      const std::uint64_t exported = y[p] >= split - cutoff ? 0 : 1;
+      return exported << 61 | (c(x[p]) + 30 * (c(y[p]) + 181 * c(z[p])));
+    };
+    std::vector<std::uint32_t> perm(store.size());
+    std::iota(perm.begin(), perm.end(), 0u);
+    std::stable_sort(perm.begin(), perm.end(), [&](std::uint32_t p, std::uint32_t q) { return key(p) < key(q); });
+    store.permute(perm);
+    NeighborList list({sk, 0, 0});
+    list.set_paired_rows(own, true);
+    const Timing t = median_build_ms(list, store, column, repeats);
+    std::printf("%-15s build %7.3f ms wall %7.3f ms cpu (medians of %d)  pairs %zu  hash %016llx"
+                "  (%zu own rows, %zu copies)\n",
+                "sippola rank", t.wall_ms, t.cpu_ms, repeats, list.pair_count(),
+                static_cast<unsigned long long>(hash_list(list)), own, copies);
   }
   return 0;
 }
