@@ -677,7 +677,7 @@ std::string DemParallel::rebalance_if_due(des::DemSolver& solver, double step_st
   std::snprintf(at, sizeof at, "load check at t = %.6E s: ", time);
   if (!policy_->decide(time, before)) return std::string(at) + format_load(before) + " (kept)";
   const std::vector<std::int64_t> counts = global_cell_counts(comm_, grid_, solver.particles(), owned);
-  map_ = metis_map(comm_, map_.cells(), particle_weights(counts), {});
+  map_ = keep_owners(map_, metis_map(comm_, map_.cells(), particle_weights(counts), {}), counts);
   rebuild(solver, owned);  // routes the contact history to the new owners and migrates
   ++rebalances_;
   const LoadReport after = gather_load(comm_, static_cast<std::int64_t>(ghosts_->owned()));

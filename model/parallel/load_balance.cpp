@@ -35,6 +35,40 @@ LoadReport load_report(const OwnershipMap& map, std::span<const std::int64_t> pe
   return load_report(per_rank);
 }
 
+OwnershipMap keep_owners(const OwnershipMap& before, const OwnershipMap& fresh, std::span<const std::int64_t> per_cell) {
+  if (before.cells() != fresh.cells() || before.ranks() != fresh.ranks())
+    throw std::invalid_argument("keep_owners: the two maps differ in cells or ranks");
+  if (per_cell.size() != fresh.cell_count())
+    throw std::invalid_argument("keep_owners: " + std::to_string(per_cell.size()) + " counts for " +
+                                std::to_string(fresh.cell_count()) + " cells");
+  const auto ranks = static_cast<std::size_t>(fresh.ranks());
+  std::vector<std::int64_t> overlap(ranks * ranks, 0);  // [old rank][new part]
+  for (std::size_t c = 0; c < per_cell.size(); ++c)
+    overlap[static_cast<std::size_t>(before.owner(c)) * ranks + static_cast<std::size_t>(fresh.owner(c))] += per_cell[c];
+  std::vector<std::size_t> order(overlap.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return overlap[a] > overlap[b]; });
+  std::vector<int> rank_of_part(ranks, -1);
+  std::vector<std::uint8_t> rank_taken(ranks, 0);
+  for (std::size_t k : order) {
+    const std::size_t old_rank = k / ranks, part = k % ranks;
+    if (overlap[k] == 0) break;  // the rest is paired in order below
+    if (rank_taken[old_rank] || rank_of_part[part] >= 0) continue;
+    rank_of_part[part] = static_cast<int>(old_rank);
+    rank_taken[old_rank] = 1;
+  }
+  std::size_t next = 0;
+  for (std::size_t part = 0; part < ranks; ++part) {
+    if (rank_of_part[part] >= 0) continue;
+    while (rank_taken[next]) ++next;
+    rank_of_part[part] = static_cast<int>(next);
+    rank_taken[next] = 1;
+  }
+  std::vector<int> owners(fresh.cell_count());
+  for (std::size_t c = 0; c < owners.size(); ++c) owners[c] = rank_of_part[static_cast<std::size_t>(fresh.owner(c))];
+  return OwnershipMap::from_owners(fresh.cells(), fresh.ranks(), std::move(owners));
+}
+
 LoadReport gather_load(MPI_Comm comm, std::int64_t local_count) {
   std::vector<std::int64_t> per_rank(static_cast<std::size_t>(comm_size(comm)));
   mpi_check(MPI_Allgather(&local_count, 1, MPI_INT64_T, per_rank.data(), 1, MPI_INT64_T, comm), "MPI_Allgather");

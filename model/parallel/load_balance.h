@@ -34,6 +34,14 @@ LoadReport load_report(const OwnershipMap& map, std::span<const std::int64_t> pe
 // Collective: gathers every rank's local count.
 LoadReport gather_load(MPI_Comm comm, std::int64_t local_count);
 
+// A new map (a re-partition) with its parts renumbered so that the ranks keep as many of their
+// particles as they can: METIS numbers its parts freely, so without this a re-partition can move
+// nearly every particle (on the reduced Sippola at 2 ranks, 69 000 migrations in 12 checks).
+// The pairs (old rank, new part) are taken by decreasing particle overlap (per_cell: the
+// particles of each cell), greedily, ties to the lower old rank then the lower part; the same on
+// every rank. Parts and ranks left over are paired in increasing order.
+OwnershipMap keep_owners(const OwnershipMap& before, const OwnershipMap& fresh, std::span<const std::int64_t> per_cell);
+
 // "4 ranks: particles per rank min 100 max 400 mean 250, imbalance max/mean 1.6 (rank 3)"
 std::string format_load(const LoadReport& report, const char* what = "particles");
 

@@ -210,5 +210,46 @@ TEST(LoadBalance, ReportAndDecision) {
   EXPECT_EQ(g.busiest, world_size() - 1);
 }
 
+// A re-partition renumbered to keep the particles where they are: the same split with its two
+// halves' numbers swapped comes back as the old map exactly (no particle moves); a split shifted
+// by one column keeps each rank on the side it held; four parts keep the most particles a
+// greedy pairing can. The result is always a valid map of the same parts.
+TEST(LoadBalance, KeepOwnersRenumbersANewPartitionToMoveTheFewestParticles) {
+  const std::array<int, 3> cells{6, 4, 1};
+  std::vector<std::int64_t> per_cell(24);
+  for (std::size_t c = 0; c < per_cell.size(); ++c) per_cell[c] = static_cast<std::int64_t>(c % 5 + 1);
+  auto split = [&](int at, bool swapped) {
+    std::vector<int> owners(24);
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 6; ++i) owners[static_cast<std::size_t>(i + 6 * j)] = (i < at) != swapped ? 0 : 1;
+    return OwnershipMap::from_owners(cells, 2, owners);
+  };
+  const OwnershipMap before = split(3, false);
+  const OwnershipMap same = keep_owners(before, split(3, true), per_cell);
+  for (std::size_t c = 0; c < 24; ++c) EXPECT_EQ(same.owner(c), before.owner(c)) << "cell " << c;
+  const OwnershipMap shifted = keep_owners(before, split(4, true), per_cell);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(shifted.owner(0, j, 0), 0);
+    EXPECT_EQ(shifted.owner(5, j, 0), 1);
+  }
+  // Four parts: quadrants of the old map renumbered 3, 2, 1, 0 come back as 0, 1, 2, 3.
+  auto quadrants = [&](bool reversed) {
+    std::vector<int> owners(24);
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 6; ++i) {
+        const int q = (i < 3 ? 0 : 1) + (j < 2 ? 0 : 2);
+        owners[static_cast<std::size_t>(i + 6 * j)] = reversed ? 3 - q : q;
+      }
+    return OwnershipMap::from_owners(cells, 4, owners);
+  };
+  const OwnershipMap four = keep_owners(quadrants(false), quadrants(true), per_cell);
+  for (std::size_t c = 0; c < 24; ++c) EXPECT_EQ(four.owner(c), quadrants(false).owner(c)) << "cell " << c;
+  // No particles at all: a valid renumbering still (every part gets a distinct rank).
+  const OwnershipMap empty = keep_owners(before, split(3, true), std::vector<std::int64_t>(24, 0));
+  EXPECT_NE(empty.owner(0), empty.owner(5));
+  EXPECT_THROW(keep_owners(before, quadrants(false), per_cell), std::invalid_argument);
+  EXPECT_THROW(keep_owners(before, split(3, true), std::vector<std::int64_t>(3, 1)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tribofix::parallel
