@@ -24,20 +24,28 @@ source "$root/bench/timed_run.sh"
 # restart every 0.5 ms (the imbalance is logged at each restart write).
 # np2_metis_twice: DES_CROSS_RANK_PAIRS = 'TWICE' (cross-rank pairs on both ranks, no reverse
 # message), against the default 'ONCE'.
+# Rounds: each runs every point once, and a point keeps its fastest round (ROUNDS, default 3).
+# The machine's speed drifts by tens of per cent over minutes; repeats of one point in a row
+# would let a slow spell fall on some points only.
+for ((round = 1; round <= ${ROUNDS:-3}; ++round)); do
 for spec in "serial 0" "np2_nodesj 2 NODESJ=2" "np2_metis 2 DOMAIN_DECOMPOSITION=METIS" \
             "np2_metis_twice 2 DOMAIN_DECOMPOSITION=METIS DES_CROSS_RANK_PAIRS=TWICE"; do
   set -- $spec
   name=$1 ranks=$2
   shift 2
-  timed_run "${name}_short" "$ranks" "$@" TSTOP=2.0E-3 RES_DT=1
-  timed_run "${name}_long" "$ranks" "$@" TSTOP=1.0E-2 RES_DT=1
-  timed_run "$name" "$ranks" "$@"
+  REPEATS=1 timed_run "${name}_short" "$ranks" "$@" TSTOP=2.0E-3 RES_DT=1
+  REPEATS=1 timed_run "${name}_long" "$ranks" "$@" TSTOP=1.0E-2 RES_DT=1
+  REPEATS=1 timed_run "$name" "$ranks" "$@"
+done
 done
 
 /usr/bin/python3 - "$work" "$root/bench/results" "$load" <<'PY'
 import json, os, re, sys, pathlib, platform
 work, out, load = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), float(sys.argv[3])
-times = dict(line.split() for line in (work / "times.txt").read_text().splitlines())
+times = {}
+for line in (work / "times.txt").read_text().splitlines():  # one line per round: the fastest
+    key, seconds = line.split()
+    times[key] = min(float(seconds), times.get(key, float("inf")))
 def particles(name):
     m = re.search(r"DEM: (\d+) particles, DTSOLID = ([0-9.E+-]+)", (work / name / "BED.LOG").read_text())
     return int(m.group(1)), float(m.group(2))
@@ -64,7 +72,7 @@ lines = ["# Parallel DEM strong scaling (bench/dem_mpi_scaling/run.sh)", "",
          f"{n} particles, DTSOLID = {dtsolid:.4E} s. Substep cost: the wall-time difference of runs to 10 ms and to "
          f"2 ms without restarts, over the {steps} substeps between. Whole run: to 2 ms with a restart every 0.5 ms "
          f"(seeding, start-up and the restart writes included). Each time is the fastest of "
-         f"{os.environ.get('REPEATS', '3')} runs. Load average at the start: {load} on 2 cores "
+         f"{os.environ.get('ROUNDS', '3')} rounds, each round running every point once. Load average at the start: {load} on 2 cores "
          "(shared machine: MPI waits for a descheduled peer).", "",
          "| run | ranks | ms per substep | speed-up (substeps) | efficiency | whole run s | speed-up (whole run) | imbalance max/mean at the restart writes |",
          "|---|---|---|---|---|---|---|---|"]
