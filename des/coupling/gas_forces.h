@@ -123,7 +123,8 @@ class GasParticleCoupling {
   // with `hold`, stores them in drag_fc_* instead.
   void particle_forces(ParticleStore& particles, const GasFields& gas, bool add, bool hold);
 
-  // The weights of every row (owned and ghost) for the current positions, without deposition.
+  // The weights of the coupled rows (every row; on several ranks the owned ones, coupled_rows)
+  // for the current positions, without deposition.
   void compute_weights(const ParticleStore& particles);
   std::size_t coupled_rows(const ParticleStore& particles) const;
 
