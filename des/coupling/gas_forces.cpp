@@ -57,11 +57,10 @@ void GasParticleCoupling::update_particle_fields(const ParticleStore& particles)
   }
   // Several ranks: the owned particles' volumes, summed over the ranks, then ε_s and ε_g from the
   // sum (the same bits on every rank, so every rank reports the same cells).
-  const std::size_t rows = n;  // the owned rows (coupled_rows)
-  deposit(weights_, use_.volume_deposit, scratch_volume_.data(), eps_s_, rows);
+  deposit(weights_, use_.volume_deposit, scratch_volume_.data(), eps_s_, n);  // n: the owned rows
   scope_.sum_over_ranks(eps_s_);
   if (!finish_volume_fractions(grid_, settings_.epg_clip, eps_s_, eps_g_, report_)) return;
-  count_reported_particles(weights_, rows, report_);
+  count_reported_particles(weights_, n, report_);
   std::vector<double> counts(report_.cells.size());
   for (std::size_t k = 0; k < counts.size(); ++k) counts[k] = static_cast<double>(report_.cells[k].particles);
   scope_.sum_over_ranks(counts);

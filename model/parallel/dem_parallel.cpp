@@ -379,7 +379,7 @@ void DemParallel::rebuild(des::DemSolver& solver, std::size_t owned) {
     ghosts_->drop(store);
   else
     store.resize(owned);  // particles were removed from the own rows: drop the ghosts after them
-  const MigrationCounts moved = migrate_particles(comm_, map_, grid_, store);
+  const MigrationCounts moved = migrate_particles(comm_, map_, grid_, store, owners);  // rows [0, owned)
   migrated_ += static_cast<long>(moved.sent);
   build_ghosts_and_list(solver);
   apply_history(solver.neighbors(), store, solver.spring_payload(), solver.state_payload(), incoming,

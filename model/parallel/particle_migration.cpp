@@ -57,10 +57,17 @@ std::vector<std::int64_t> global_cell_counts(MPI_Comm comm, const grid::Cartesia
 
 MigrationCounts migrate_particles(MPI_Comm comm, const OwnershipMap& map, const grid::CartesianGrid& grid,
                                   des::ParticleStore& store) {
+  return migrate_particles(comm, map, grid, store, particle_owners(map, grid, store, store.size()));
+}
+
+MigrationCounts migrate_particles(MPI_Comm comm, const OwnershipMap& map, const grid::CartesianGrid& grid,
+                                  des::ParticleStore& store, std::span<const int> owners) {
   check_map_matches(map, grid, comm);
   check_same_columns(comm, store);
+  if (owners.size() != store.size())
+    throw std::invalid_argument("particle migration: " + std::to_string(owners.size()) + " owners for " +
+                                std::to_string(store.size()) + " rows");
   const int rank = comm_rank(comm), size = comm_size(comm);
-  const std::vector<int> owners = particle_owners(map, grid, store, store.size());
   std::vector<std::vector<std::size_t>> rows_to(static_cast<std::size_t>(size));
   std::vector<std::uint8_t> leaving(store.size(), 0);
   MigrationCounts counts;

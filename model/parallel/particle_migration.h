@@ -39,6 +39,10 @@ struct MigrationCounts {
 // different column sets (check_same_columns) or a map whose cells differ from the grid's.
 MigrationCounts migrate_particles(MPI_Comm comm, const OwnershipMap& map, const grid::CartesianGrid& grid,
                                   des::ParticleStore& store);
+// The same with the owners of the rows already known (particle_owners over every row of store:
+// the parallel DEM's rebuild has them for routing the contact history).
+MigrationCounts migrate_particles(MPI_Comm comm, const OwnershipMap& map, const grid::CartesianGrid& grid,
+                                  des::ParticleStore& store, std::span<const int> owners);
 
 // Point-to-box distance test: is the point within distance of the box [lo, hi] (closed)?
 bool within_distance(const std::array<double, 3>& x, const std::array<double, 3>& lo,

@@ -254,5 +254,23 @@ TEST(Migration, DifferentColumnsAreRefused) {
   }
 }
 
+// Owners passed in (the rebuild's) give the same migration as owners found here; a list of the
+// wrong length is refused on every rank.
+TEST(Migration, OwnersPassedInMigrateAlike) {
+  const grid::CartesianGrid grid = testing::test_grid();
+  const des::ParticleStore reference = testing::reference_particles(kParticles);
+  const OwnershipMap map = OwnershipMap::cartesian(grid.cells(), {1, world_size(), 1});
+  des::ParticleStore found = dealt_out(reference), given = dealt_out(reference);
+  const MigrationCounts a = migrate_particles(MPI_COMM_WORLD, map, grid, found);
+  const MigrationCounts b = migrate_particles(MPI_COMM_WORLD, map, grid, given, particle_owners(map, grid, given, given.size()));
+  EXPECT_EQ(a.sent, b.sent);
+  EXPECT_EQ(a.received, b.received);
+  ASSERT_EQ(found.size(), given.size());
+  for (std::size_t p = 0; p < found.size(); ++p)
+    EXPECT_EQ(found.integer(des::Int::Id)[p], given.integer(des::Int::Id)[p]) << "row " << p;
+  EXPECT_THROW(migrate_particles(MPI_COMM_WORLD, map, grid, given, std::vector<int>(given.size() + 1, 0)),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tribofix::parallel
