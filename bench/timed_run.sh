@@ -5,6 +5,8 @@
 # kept), and appends "NAME seconds" to $work/times.txt with the fastest wall time: on two shared
 # cores a single run varies by 20 % and more (a descheduled MPI peer stalls the other), and the
 # minimum is the run least disturbed. A failing run stops the script.
+# START_FROM=DIR: the run folder first gets a copy of DIR's files (a restart to continue with
+# RUN_TYPE=RESTART_1; each run continues from its own copy, so none sees another's writes).
 timed_run() {
   local name=$1 ranks=$2
   shift 2
@@ -12,6 +14,7 @@ timed_run() {
   for ((repeat = 0; repeat < ${REPEATS:-3}; ++repeat)); do
     rm -rf "$work/$name"
     mkdir -p "$work/$name"
+    [ -n "${START_FROM:-}" ] && cp -r "$START_FROM"/. "$work/$name/"
     cp "$deck" "$work/$name/mfix.dat"
     local start end seconds
     start=$(date +%s.%N)
