@@ -25,6 +25,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "usr/tribofix_usr.h"
+
 namespace tribofix::des {
 namespace {
 
@@ -281,12 +283,12 @@ void NeighborList::build_pairs(const ParticleStore& store) {
         if (dx * dx + dy * dy + dz * dz < cut * cut) partners_.push_back(j);
       }
     }
-    if (lower_id_only_) {
-      // Copies sit after the own rows: the pairs with a copy of a lower id are the other rank's.
+    if (cross_pairs_once_) {
+      // Copies sit after the own rows: the pairs the rule gives to the copy's rank are its.
       const std::int64_t id_i = ids_[i];
       const std::size_t own = paired_rows_;
       partners_.erase(std::remove_if(partners_.begin() + static_cast<std::ptrdiff_t>(row), partners_.end(),
-                                     [&](std::uint32_t j) { return j >= own && ids_[j] < id_i; }),
+                                     [&](std::uint32_t j) { return j >= own && !tfx_computes_cross_pair(id_i, ids_[j]); }),
                       partners_.end());
     }
     if (partners_.size() >= std::numeric_limits<std::uint32_t>::max())
@@ -321,7 +323,7 @@ void NeighborList::build_pairs_by_cell_pairs(const ParticleStore& store) {
   const double skin = settings_.skin;
   const std::uint32_t nx = cells_[0], ny = cells_[1], nz = cells_[2];
   const std::size_t paired = paired_rows_;
-  const bool lower_id_only = lower_id_only_;
+  const bool cross_pairs_once = cross_pairs_once_;
 
   slots_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -350,8 +352,8 @@ void NeighborList::build_pairs_by_cell_pairs(const ParticleStore& store) {
       if (hit) {
         const std::uint32_t lo = std::min(a.row, b.row), hi = std::max(a.row, b.row);
         // The parallel DEM's rule: a pair of an own row and a copy (lo is always an own row)
-        // is listed only when the own particle has the lower id.
-        if (lower_id_only && hi >= paired && ids[hi] < ids[lo]) continue;
+        // is listed only on the rank the rule gives it to.
+        if (cross_pairs_once && hi >= paired && !tfx_computes_cross_pair(ids[lo], ids[hi])) continue;
         pair_buffer_.push_back(static_cast<std::uint64_t>(lo) << 32 | hi);
       }
     }

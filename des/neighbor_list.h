@@ -69,12 +69,12 @@ class NeighborList {
   // Only pairs with at least one of the rows [0, rows) (default: all rows). The parallel DEM
   // keeps copies of foreign particles (ghosts) after its own rows: a pair of two ghosts is
   // computed by their owners, so listing it would only cost time.
-  // With lower_id_only, a pair of an own row and a copy (a row from `rows` on) is listed only
-  // when the own particle has the lower id: of the two ranks that hold such a pair, exactly one
-  // lists it (the parallel DEM computes every pair once, on the owner of the lower id).
-  void set_paired_rows(std::size_t rows, bool lower_id_only = false) {
+  // With cross_pairs_once, a pair of an own row and a copy (a row from `rows` on) is listed only
+  // when tfx_computes_cross_pair(own id, copy id): of the two ranks that hold such a pair, exactly
+  // one lists it (the parallel DEM computes every pair once).
+  void set_paired_rows(std::size_t rows, bool cross_pairs_once = false) {
     paired_rows_ = rows;
-    lower_id_only_ = lower_id_only;
+    cross_pairs_once_ = cross_pairs_once;
   }
   // Rebuilds when needed (displacement > skin/2, or the interval); true when it rebuilt.
   bool update(ParticleStore& store, const SearchBox& box, long substep);
@@ -109,7 +109,7 @@ class NeighborList {
   bool built_ = false;
   std::size_t n_built_ = 0;            // particle count at the last build
   std::size_t paired_rows_ = static_cast<std::size_t>(-1);  // set_paired_rows
-  bool lower_id_only_ = false;
+  bool cross_pairs_once_ = false;
   long last_build_substep_ = 0;        // substep of the last build (set by update())
   bool substep_unknown_ = true;        // build() was called directly: take the next substep
   // The arrays the DEM sweep streams every substep: huge pages for large lists.

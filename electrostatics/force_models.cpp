@@ -125,8 +125,9 @@ class ElectrostaticForces final : public usr::Module {
 
   void usr0(tfx_context* ctx) override {
     initialize_charges(ctx);
-    // Several ranks: a pair of an owned particle and a ghost once (by the owner of the lower id,
-    // the reactions sent back) or on both ranks (DES_CROSS_RANK_PAIRS = 'TWICE').
+    // Several ranks: a pair of an owned particle and a ghost once (on the rank
+    // tfx_computes_cross_pair gives it to, the reactions sent back) or on both ranks
+    // (DES_CROSS_RANK_PAIRS = 'TWICE').
     pairs_once_ = tfx_rank_count(ctx) > 1 && string_keyword(ctx, "DES_CROSS_RANK_PAIRS") != "TWICE";
     const View v = view_of(ctx);
     double r_max = 0.0, r_min = std::numeric_limits<double>::infinity();
@@ -326,8 +327,8 @@ class ElectrostaticForces final : public usr::Module {
       const uint32_t* partners = nullptr;
       tfx_pair_list_get(ctx, pair_list_, &offsets, &partners);
       // Several ranks: the pairs with an owned particle (rows [0, owned)), each cross-rank pair
-      // once: by the owner of the lower id (as the DEM's contacts); ghost-ghost pairs are their
-      // owners' business.
+      // once: on the rank tfx_computes_cross_pair gives it to (as the DEM's contacts);
+      // ghost-ghost pairs are their owners' business.
       const int64_t* id = pairs_once_ ? tfx_particle_ids(ctx) : nullptr;
       if (offsets)
         for (std::size_t i = 0; i < v.n; ++i)
@@ -350,7 +351,7 @@ class ElectrostaticForces final : public usr::Module {
   // Particle i against partners[first..last) (or the indices first..last when partners is null).
   // The scalar force is > 0 for repulsion; i's share is summed in registers, j's written directly.
   // Partners j >= partner_limit are skipped (a ghost row's ghost partners), and ghost partners
-  // (j >= ghosts) of a lower id than i's (that pair is computed by the ghost's owner).
+  // (j >= ghosts) whose pair with i the rule gives to the ghost's owner.
   void sweep_row(View& v, std::size_t i, const uint32_t* partners, std::size_t first, std::size_t last, bool correct,
                  std::size_t partner_limit, std::size_t ghosts, const int64_t* id) {
     const int64_t id_i = id && i < ghosts ? id[i] : 0;
@@ -367,7 +368,7 @@ class ElectrostaticForces final : public usr::Module {
     for (std::size_t slot = first; slot < last; ++slot) {
       const std::size_t j = partners ? partners[slot] : slot;
       if (j >= partner_limit) continue;
-      if (j >= ghosts && id && i < ghosts && id[j] < id_i) continue;
+      if (j >= ghosts && id && i < ghosts && !tfx_computes_cross_pair(id_i, id[j])) continue;
       const double qj = v.q[j];
       if (qi == 0.0 && qj == 0.0) continue;  // neutral pairs feel nothing in either model
       const double dx = v.x[0][j] - xi, dy = v.x[1][j] - yi, dz = v.x[2][j] - zi;

@@ -79,7 +79,7 @@ class TriboCharging final : public usr::Module {
   // substep also means that the ghosts' charges are those of their owners whenever the force
   // models read them (they are refreshed right after usr2_des). docs/parallel.md "Electrostatics
   // on N ranks". Several ranks: the DEM delivers a contact of an owned particle and a ghost on
-  // one rank only (the owner of the lower id), and wall contacts of owned particles only. The
+  // one rank only (tfx_computes_cross_pair), and wall contacts of owned particles only. The
   // ghost's share goes into its charge_received row, which the DEM's reverse message of this
   // substep adds to the owner's (tfx_particle_reverse_column); usr2_des applies it there.
   void contact_events(tfx_context* ctx, const tfx_contact_event* events, std::size_t count) override {

@@ -239,11 +239,28 @@ int tfx_allreduce_max(tfx_context* ctx, double* values, size_t n);
  * it: "charge"). Call when the module is created or in usr0 (before the first substep); TFX_OK,
  * TFX_UNKNOWN for no such column. A no-op on one rank. */
 int tfx_particle_refresh_column(tfx_context* ctx, const char* name);
-/* Pairs of an owned particle and a ghost are computed on one rank only, the owner of the lower
- * id (the DEM's contacts and their contact events; a module's own pair sweep may do the same),
- * unless the deck sets DES_CROSS_RANK_PAIRS = 'TWICE' (read it with tfx_keyword_string): then
- * both ranks see such a pair and each keeps its own particle's share. With 'ONCE' (the default)
- * what the pair gives the ghost reaches its owner through one of these two: */
+/* 1 when the rank that owns particle `own` computes its pair with the ghost `ghost` (their ids,
+ * distinct), 0 when the ghost's owner does: for every pair exactly one of the two calls
+ * (own, ghost) and (ghost, own) gives 1. A hash of the pair's ids picks the lower or the higher
+ * id's side, so the pairs along a rank boundary split about evenly between its two ranks. (The
+ * lower id alone gives most of them to one rank wherever ids grow across the boundary: the
+ * seeded lattice numbers its particles layer by layer, and on the settled 10^5-particle bed of
+ * bench/dem_mpi_scaling at 2 ranks (METIS) the rank below listed 7556 cross-rank pairs and the
+ * one above 2125; with the hash, 4843 and 4838.) */
+static inline int tfx_computes_cross_pair(int64_t own, int64_t ghost) {
+  const uint64_t lo = (uint64_t)(own < ghost ? own : ghost), hi = (uint64_t)(own < ghost ? ghost : own);
+  uint64_t h = lo * UINT64_C(0x9E3779B97F4A7C15) + hi; /* splitmix64's finaliser of the two ids */
+  h = (h ^ (h >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
+  h = (h ^ (h >> 27)) * UINT64_C(0x94D049BB133111EB);
+  h ^= h >> 31;
+  return (h >> 63) ? own > ghost : own < ghost;
+}
+/* Pairs of an owned particle and a ghost are computed on one rank only, the one where
+ * tfx_computes_cross_pair(owned id, ghost id) is 1 (the DEM's contacts and their contact events;
+ * a module's own pair sweep may use the same rule, or any rule both ranks apply alike), unless the
+ * deck sets DES_CROSS_RANK_PAIRS = 'TWICE' (read it with tfx_keyword_string): then both ranks
+ * see such a pair and each keeps its own particle's share. With 'ONCE' (the default) what the
+ * pair gives the ghost reaches its owner through one of these two: */
 /* COLLECTIVE: each ghost row's values of the named columns are added to its owner's row (in
  * source-rank order: the same sums in every run), then the ghost rows are set to 0 (a pair
  * force sweep's reactions on ghosts). TFX_OK, TFX_UNKNOWN for no such column; a no-op on one

@@ -11,6 +11,7 @@
 #include "model/parallel/load_balance.h"
 #include "model/parallel/metis_partition.h"
 #include "model/parallel/mpi_util.h"
+#include "usr/tribofix_usr.h"
 
 namespace tribofix::parallel {
 namespace {
@@ -21,6 +22,16 @@ std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
   const auto ua = static_cast<std::uint64_t>(std::min(a, b));
   const auto ub = static_cast<std::uint64_t>(std::max(a, b));
   return (ua << 32) | ub;
+}
+
+// The listed pair of rows i and j (rows [0, owned) this rank's own, the rest ghosts) is this
+// rank's to count or write: both own, or one own and the rule gives the pair to its rank. Of the
+// ranks that list a pair, exactly one says yes.
+bool counts_here(std::size_t i, std::size_t j, std::size_t owned, const std::int64_t* id) {
+  if (i < owned && j < owned) return true;
+  if (i < owned) return tfx_computes_cross_pair(id[i], id[j]) != 0;
+  if (j < owned) return tfx_computes_cross_pair(id[j], id[i]) != 0;
+  return false;
 }
 
 // Collective: buffers[r] goes to rank r; the received values in source-rank order.
@@ -240,8 +251,8 @@ void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
     remember_rebuild_positions(store);
     return;
   }
-  // Every cross-rank pair is computed once, by the owner of the lower id, and the reaction goes
-  // back to the other owner (the reverse message). Only the owned particles that are ghosts
+  // Every cross-rank pair is computed once (on the rank tfx_computes_cross_pair gives it to),
+  // and the reaction goes back to the other owner (the reverse message). Only the owned particles that are ghosts
   // elsewhere can touch a ghost here or receive a reaction (a ghost's partner here is within
   // 2 r_max + skin of the ghost, which sits in one of its owner's cells: it was sent there). They
   // go first among the owned rows (still in cell order): once the sweep has done their pairs, the
@@ -718,9 +729,9 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
     local[2] += 0.5 * m[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]) +
                 0.5 / inv_i[i] * (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]);
   }
-  // Contacts as the serial DemStats counts them: touching pairs (each once: by the owner of the
-  // lower id, the only rank whose list holds a cross-rank pair) and wall contacts (per axis) of
-  // the last substep.
+  // Contacts as the serial DemStats counts them: touching pairs (each once: on the rank
+  // tfx_computes_cross_pair gives it to, the only rank whose list holds a cross-rank pair under
+  // 'ONCE') and wall contacts (per axis) of the last substep.
   const des::NeighborList& list = const_cast<des::DemSolver&>(solver).neighbors();
   const auto offsets = list.offsets();
   const auto partners = list.partners();
@@ -732,8 +743,7 @@ DemTotals DemParallel::totals(const des::DemSolver& solver) const {
     for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
       if (state[2 * static_cast<std::size_t>(s)] == 0.0) continue;
       const std::size_t j = partners[s];
-      const std::size_t lower = id[i] < id[j] ? i : j;
-      if (lower < owned) contacts += 1.0;
+      if (counts_here(i, j, owned, id)) contacts += 1.0;
     }
   for (int axis = 0; axis < 3; ++axis) {
     const std::optional<std::size_t> column = p.find_column(des::wall_state_column(axis));
@@ -788,9 +798,8 @@ std::vector<PairHistory> DemParallel::restart_history(const des::DemSolver& solv
   out.reserve(all.size());
   for (std::size_t k = 0; k < all.size(); ++k) {
     const auto [i, j] = rows[k];
-    // A cross-rank pair is in the list of both ranks: the owner of the lower id writes it.
-    const bool keep = (i < owned && j < owned) || (i < owned ? id[i] < id[j] : id[j] < id[i]);
-    if (keep) out.push_back(all[k]);
+    // A cross-rank pair may be in the list of both ranks ('TWICE'): one writes it.
+    if (counts_here(i, j, owned, id)) out.push_back(all[k]);
   }
   return out;
 }

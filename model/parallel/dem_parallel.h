@@ -4,9 +4,10 @@
 // Each rank's solver store holds its owned particles (rows [0, owned)) followed by ghost copies
 // of every foreign particle within D = 2 r_max + skin of one of its cells (the neighbour list's
 // cut-off). Every pair is computed once: the list holds the owned-owned pairs and an
-// owned-ghost pair only on the rank that owns the lower id (a partner of an owned particle that
-// can touch it before the next rebuild is a ghost here, see below). The reactions accumulated on
-// the ghost rows go back to their owners in the reverse message of the substep
+// owned-ghost pair only on the rank tfx_computes_cross_pair gives it to (a hash of the two ids
+// picks the lower or the higher id's owner, so a boundary's pairs split evenly; a partner of an
+// owned particle that can touch it before the next rebuild is a ghost here, see below). The
+// reactions accumulated on the ghost rows go back to their owners in the reverse message of the substep
 // (start/finish_pair_force_exchange, before usr1_des); the owned particles that are ghosts
 // elsewhere are the first owned rows: the message starts once their pairs are done, and they are
 // integrated after it. DES_CROSS_RANK_PAIRS = 'TWICE' instead computes a cross-rank pair on both
@@ -99,7 +100,7 @@ class DemParallel {
   // unless after_substep already returned false (the peers have agreed then).
   bool agree(bool ok);
   // Collective, in every substep (the DesHooks pair force exchange): every cross-rank pair is in
-  // one rank's list only (the owner of the lower id), so the forces and torques accumulated on
+  // one rank's list only (tfx_computes_cross_pair), so the forces and torques accumulated on
   // the ghost rows, and the reverse columns, are sent to their owners (start: MPI_Ialltoallv)
   // and added there in source-rank order (finish: MPI_Wait). The reverse columns' ghost rows are
   // then zeroed. failed: this rank stops; finish is then false on every rank
@@ -140,7 +141,7 @@ class DemParallel {
   void gather(const des::ParticleStore& store, des::ParticleStore& into) const;
   // The contact history this rank writes into a collective restart (pair_history_io.h): every
   // pair with an owned particle, each pair on one rank only (both owned: here; an owned and a
-  // ghost: on the rank that owns the lower id). Not collective.
+  // ghost: on the rank tfx_computes_cross_pair gives it to). Not collective.
   std::vector<PairHistory> restart_history(const des::DemSolver& solver) const;
   // Writes entries into the payloads of list (built over the gathered particles, or this rank's
   // after a global rebuild). A listed pair without an entry is zeroed (Zero: the entries are the

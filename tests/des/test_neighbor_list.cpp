@@ -16,6 +16,7 @@
 
 #include "des/neighbor_list.h"
 #include "des/particle_store.h"
+#include "usr/tribofix_usr.h"
 
 namespace tribofix::des {
 namespace {
@@ -130,10 +131,33 @@ TEST(NeighborList, MatchesBruteForceOnRandomPolydispersePackings) {
   }
 }
 
-// The parallel DEM's rule (set_paired_rows with lower_id_only): rows from `own` on are copies;
-// no copy-copy pair, and a pair of an own row and a copy only when the own particle has the
-// lower id. Rows are shuffled so that row order and id order differ.
-TEST(NeighborList, PairsWithCopiesOnlyUnderTheLowerId) {
+// The rule that gives each pair across a rank boundary to one of its two ranks: for every pair
+// exactly one side says yes, and along a boundary the pairs split about evenly whatever the ids'
+// layout. The seeded lattice numbers particles along x, then z, then y (layer by layer): neighbours
+// across a boundary differ by a constant stride. The lower id alone gives a horizontal boundary's
+// pairs all to the rank below (share 1.0), and the parity of the id sum gives an even stride's
+// pairs all to one side too; both fail here.
+TEST(CrossPairRule, OneSideOfEveryPairAndAnEvenSplitAlongABoundary) {
+  for (const std::int64_t stride : {1, 2, 56, 3136, 4096, 1 << 20}) {
+    std::size_t lower_side = 0, pairs = 0;
+    for (std::int64_t a = 0; a < 20000; ++a) {
+      const std::int64_t b = a + stride;
+      const int here = tfx_computes_cross_pair(a, b), there = tfx_computes_cross_pair(b, a);
+      ASSERT_EQ(here + there, 1) << a << "-" << b;
+      lower_side += static_cast<std::size_t>(here);
+      ++pairs;
+    }
+    const double share = static_cast<double>(lower_side) / static_cast<double>(pairs);
+    EXPECT_NEAR(share, 0.5, 0.02) << "stride " << stride;
+  }
+  // Large ids (up to the 2^32 the list allows) and the order of the arguments.
+  EXPECT_EQ(tfx_computes_cross_pair(4294967295LL, 7) + tfx_computes_cross_pair(7, 4294967295LL), 1);
+}
+
+// The parallel DEM's rule (set_paired_rows with cross_pairs_once): rows from `own` on are copies;
+// no copy-copy pair, and a pair of an own row and a copy only when tfx_computes_cross_pair gives
+// it to the own row's rank. Rows are shuffled so that row order and id order differ.
+TEST(NeighborList, PairsWithCopiesOnlyWhereTheRuleGivesThem) {
   const double length = 1e-2, r_min = 1.5e-4, skin = 3e-5;
   ParticleStore store = random_packing(1500, length, r_min, skin, 7u);
   std::vector<std::uint32_t> order(store.size());
@@ -148,10 +172,13 @@ TEST(NeighborList, PairsWithCopiesOnlyUnderTheLowerId) {
   list.build(store, cube(length));
   const std::set<IdPair> got = list_pairs(list, store);
   const BruteForce all = brute_force(store, skin);
-  // Kept: both own, or one own with the lower id (ordered() puts the lower id first).
+  // Kept: both own, or one own and the rule gives the pair to it.
   const auto kept = [&](const IdPair& p) {
     const bool first_own = row_of[p.first] < own, second_own = row_of[p.second] < own;
-    return (first_own && second_own) || (first_own && !second_own);
+    if (first_own && second_own) return true;
+    if (first_own) return tfx_computes_cross_pair(p.first, p.second) == 1;
+    if (second_own) return tfx_computes_cross_pair(p.second, p.first) == 1;
+    return false;
   };
   std::size_t cross = 0;
   for (const IdPair& p : all.sure) {
@@ -160,17 +187,22 @@ TEST(NeighborList, PairsWithCopiesOnlyUnderTheLowerId) {
   }
   for (const IdPair& p : got) EXPECT_TRUE((all.sure.count(p) || all.borderline.count(p)) && kept(p));
   EXPECT_GT(cross, 100u);  // the rule was exercised
+  // Both sides of the rule occur: pairs kept under the lower id and under the higher.
+  std::size_t under_higher = 0;
+  for (const IdPair& p : got)
+    if ((row_of[p.first] < own) != (row_of[p.second] < own) && row_of[p.second] < own) ++under_higher;
+  EXPECT_GT(under_higher, 20u);
 }
 
 // The exact CSR arrays the rules give, in O(N^2): row i < paired lists every j > i with
 // dx² + dy² + dz² < (r_i + skin + r_j)² (the list's expression, so the same pairs bit for bit),
-// in increasing j; with lower_id_only, a copy j >= paired only when id_j >= id_i. Pairs in cells
+// in increasing j; with cross_pairs_once, a copy j >= paired only when the rule gives i the pair. Pairs in cells
 // that do not touch are at least one cell width (>= the largest cutoff) apart, so the list's
 // cell search does not change the set.
 struct Csr {
   std::vector<std::uint32_t> offsets, partners;
 };
-Csr reference_csr(const ParticleStore& store, double skin, std::size_t paired, bool lower_id_only) {
+Csr reference_csr(const ParticleStore& store, double skin, std::size_t paired, bool cross_pairs_once) {
   const double *x = store.real(Real::X), *y = store.real(Real::Y), *z = store.real(Real::Z);
   const double* r = store.real(Real::Radius);
   const std::int64_t* id = store.integer(Int::Id);
@@ -181,7 +213,7 @@ Csr reference_csr(const ParticleStore& store, double skin, std::size_t paired, b
       const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
       const double cut = r[i] + skin + r[j];
       if (!(dx * dx + dy * dy + dz * dz < cut * cut)) continue;
-      if (lower_id_only && j >= paired && id[j] < id[i]) continue;
+      if (cross_pairs_once && j >= paired && !tfx_computes_cross_pair(id[i], id[j])) continue;
       out.partners.push_back(static_cast<std::uint32_t>(j));
     }
     out.offsets.push_back(static_cast<std::uint32_t>(out.partners.size()));
@@ -278,29 +310,29 @@ TEST(NeighborList, ShuffledRowsGiveTheExactCsrOfTheRules) {
     shuffle_rows(c.store, 5u);
     const std::size_t n = c.store.size();
     for (std::size_t paired : {n, n / 2, n - n / 5, std::size_t{0}, std::size_t{7}}) {
-      for (bool lower_id_only : {false, true}) {
+      for (bool cross_pairs_once : {false, true}) {
         SCOPED_TRACE(std::string(c.name) + ", paired rows " + std::to_string(paired) +
-                     (lower_id_only ? ", lower id only" : ""));
+                     (cross_pairs_once ? ", cross pairs once" : ""));
         NeighborList list({c.skin, 0, 0});
-        if (paired != n || lower_id_only) list.set_paired_rows(paired, lower_id_only);
+        if (paired != n || cross_pairs_once) list.set_paired_rows(paired, cross_pairs_once);
         list.build(c.store, c.box);
         const std::size_t bytes = list.bytes();
         const std::uint32_t* held = list.partners().data();
         list.build(c.store, c.box);  // a second build, into the kept buffers, gives the same
         EXPECT_EQ(list.bytes(), bytes);
         EXPECT_EQ(list.partners().data(), held);
-        const Csr want = reference_csr(c.store, c.skin, paired, lower_id_only);
+        const Csr want = reference_csr(c.store, c.skin, paired, cross_pairs_once);
         const std::vector<std::uint32_t> offsets(list.offsets().begin(), list.offsets().end());
         const std::vector<std::uint32_t> partners(list.partners().begin(), list.partners().end());
         EXPECT_EQ(offsets, want.offsets);
         EXPECT_EQ(partners, want.partners);
         const bool edge = std::string(c.name) == "pairs at the rounding edge";
-        if (std::string(c.name) == "long rows" && paired == n && !lower_id_only) {
+        if (std::string(c.name) == "long rows" && paired == n && !cross_pairs_once) {
           std::uint32_t longest = 0;
           for (std::size_t i = 0; i < n; ++i) longest = std::max(longest, want.offsets[i + 1] - want.offsets[i]);
           EXPECT_GT(longest, 64u);  // the rows the per-row insertion sort hands to std::sort
         }
-        if (edge && paired == n && !lower_id_only) {
+        if (edge && paired == n && !cross_pairs_once) {
           // Sensitive: some pairs are listed, some not (the order of the sum decides).
           EXPECT_GT(want.partners.size(), n / 8);
           EXPECT_LT(want.partners.size(), 3 * n / 8);

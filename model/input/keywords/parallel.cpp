@@ -49,7 +49,8 @@ const tfx_keyword_spec kTable[] = {
     {.name = "DES_CROSS_RANK_PAIRS", .type = TFX_KW_STRING, .shape = "", .unit = "",
      .default_value = "'ONCE'", .range = "", .allowed = "ONCE|TWICE", .category = kPar,
      .doc = "DEM on N ranks: ONCE = a pair across a rank boundary (contact, tribocharging, "
-            "electrostatic) is computed by the owner of the lower id and its reaction sent back "
+            "electrostatic) is computed on one of its two ranks (a hash of the ids picks which) and "
+            "its reaction sent back "
             "(a second message per substep; LAMMPS newton on), TWICE = both ranks compute it, "
             "each keeping its own half (LAMMPS newton off; faster when messages cost more than "
             "the pairs) (TriboFIX)",
