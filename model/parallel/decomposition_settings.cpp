@@ -13,6 +13,7 @@ std::optional<DecompositionSettings> read_decomposition(const input::Deck& deck,
   DecompositionSettings s;
   s.method = deck.string("DOMAIN_DECOMPOSITION") == "METIS" ? DecompositionMethod::Metis : DecompositionMethod::Cartesian;
   s.imbalance_threshold = deck.real("DLB_IMBALANCE");
+  s.contact_weight = deck.real("PARTITION_CONTACT_WEIGHT");
   s.rebalance_interval = deck.real_if_defined("DLB_DT");
 
   bool any_nodes = false;

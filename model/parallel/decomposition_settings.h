@@ -7,7 +7,8 @@
 //                         'METIS': k-way on the cell graph with fluid + particle weights;
 //                         NODESI/J/K must then be left undefined.
 //   DLB_DT                simulated seconds between load checks (undefined = never; METIS only).
-//   DLB_IMBALANCE         re-partition when max/mean particles per rank exceeds it.
+//   DLB_IMBALANCE         re-partition when max/mean work per rank exceeds it.
+//   PARTITION_CONTACT_WEIGHT  the METIS weight of a contact per particle's (partition_weights.h).
 // Problems go to diagnostics as file:line: KEYWORD: message, and then nullopt is returned.
 #pragma once
 
@@ -27,6 +28,7 @@ struct DecompositionSettings {
   std::array<int, 3> nodes{1, 1, 1};       // Cartesian only
   std::optional<double> rebalance_interval;  // DLB_DT, s
   double imbalance_threshold = 1.2;          // DLB_IMBALANCE
+  double contact_weight = 1.0;               // PARTITION_CONTACT_WEIGHT
 };
 
 std::optional<DecompositionSettings> read_decomposition(const input::Deck& deck, int ranks,

@@ -11,6 +11,7 @@
 #include "model/parallel/load_balance.h"
 #include "model/parallel/metis_partition.h"
 #include "model/parallel/mpi_util.h"
+#include "model/parallel/partition_weights.h"
 #include "usr/tribofix_usr.h"
 
 namespace tribofix::parallel {
@@ -75,13 +76,12 @@ void pack(const PairHistory& h, std::vector<double>& out) {
   out.insert(out.end(), h.values.begin(), h.values.end());
 }
 
-// METIS weights of a DEM without gas: one constraint, 100 per particle + 1 per cell, so the
-// particles are balanced and the empty cells still count a little (a map of a box without
-// particles is then an even cell split).
-std::vector<std::int64_t> particle_weights(const std::vector<std::int64_t>& particles_per_cell) {
-  std::vector<std::int64_t> weights(particles_per_cell.size());
-  for (std::size_t c = 0; c < weights.size(); ++c) weights[c] = 100 * particles_per_cell[c] + 1;
-  return weights;
+// METIS weights: one constraint, each cell's particle work (partition_weights.h: 100 per
+// particle and its contacts' share) + 1, so the empty cells still count a little (a map of a box
+// without particles is then an even cell split).
+std::vector<std::int64_t> cell_weights(std::vector<std::int64_t> work_per_cell) {
+  for (std::int64_t& w : work_per_cell) w += 1;
+  return work_per_cell;
 }
 
 double largest_radius(MPI_Comm comm, const des::ParticleStore& store) {
@@ -135,16 +135,24 @@ DemParallel::DemParallel(MPI_Comm comm, const input::Deck& deck, const std::stri
     throw std::runtime_error(text.empty() ? input_file + ": the domain decomposition is invalid" : text);
   }
   if (settings->method == DecompositionMethod::Metis) {
-    // Every rank holds every particle here: its own counts are the global ones.
-    std::vector<std::int64_t> counts(grid_.cell_count(), 0);
+    // Every rank holds every particle here: its own sums are the global ones. The contacts are
+    // those of the positions (a restart's settled bed; a seeded lattice has none).
+    contact_weight_ = settings->contact_weight;
     const des::ParticleStore& p = solver.particles();
+    const std::vector<std::int64_t> work =
+        particle_work(contact_weight_ > 0.0 ? touching_half_contacts(p, p.size(), domain)
+                                            : std::vector<std::int64_t>(p.size(), 0),
+                      contact_weight_);
+    std::vector<std::int64_t> per_cell(grid_.cell_count(), 0);
     const double *x = p.real(des::Real::X), *y = p.real(des::Real::Y), *z = p.real(des::Real::Z);
     for (std::size_t i = 0; i < p.size(); ++i) {
       const grid::CellIndex c = grid_.cell_of({x[i], y[i], z[i]});
-      ++counts[grid_.cell(c.i, c.j, c.k)];
+      per_cell[grid_.cell(c.i, c.j, c.k)] += work[i];
     }
-    map_ = metis_map(comm_, cells, particle_weights(counts), {});
-    method_ = "METIS (particle weights)";
+    map_ = metis_map(comm_, cells, cell_weights(std::move(per_cell)), {});
+    char weights[120];
+    std::snprintf(weights, sizeof weights, "METIS (particle weights, a contact %.3g particles)", contact_weight_);
+    method_ = weights;
     rebalance_interval_ = settings->rebalance_interval;
     imbalance_threshold_ = settings->imbalance_threshold;
     if (rebalance_interval_) {
@@ -683,18 +691,32 @@ std::string DemParallel::rebalance_if_due(des::DemSolver& solver, double step_st
   if (!policy_) policy_.emplace(imbalance_threshold_, rebalance_interval_, step_start);
   if (!policy_->due(time)) return "";  // the same answer on every rank: the same time and interval
   const std::size_t owned = ghosts_->owned();
-  const LoadReport before = gather_load(comm_, static_cast<std::int64_t>(owned));
+  // The work of the owned particles: 100 each and their contacts' share (the list and wall
+  // states of the last substep). Its imbalance decides; METIS balances its per-cell sums.
+  const auto local_work = [&](std::size_t rows) {
+    const std::vector<std::int64_t> half =
+        contact_weight_ > 0.0 ? listed_half_contacts(solver, rows) : std::vector<std::int64_t>(rows, 0);
+    return particle_work(half, contact_weight_);
+  };
+  const std::vector<std::int64_t> work = local_work(owned);
+  std::int64_t sum = 0;
+  for (std::int64_t w : work) sum += w;
+  const LoadReport before = gather_load(comm_, sum);
   char at[60];
   std::snprintf(at, sizeof at, "load check at t = %.6E s: ", time);
-  if (!policy_->decide(time, before)) return std::string(at) + format_load(before) + " (kept)";
+  const char* what = "work (100 per particle + contacts)";
+  if (!policy_->decide(time, before)) return std::string(at) + format_load(before, what) + " (kept)";
   const std::vector<std::int64_t> counts = global_cell_counts(comm_, grid_, solver.particles(), owned);
-  map_ = keep_owners(map_, metis_map(comm_, map_.cells(), particle_weights(counts), {}), counts);
+  const std::vector<std::int64_t> per_cell = global_cell_counts(comm_, grid_, solver.particles(), owned, work);
+  map_ = keep_owners(map_, metis_map(comm_, map_.cells(), cell_weights(per_cell), {}), counts);
   rebuild(solver, owned);  // routes the contact history to the new owners and migrates
   ++rebalances_;
-  const LoadReport after = gather_load(comm_, static_cast<std::int64_t>(ghosts_->owned()));
+  std::int64_t sum_after = 0;
+  for (std::int64_t w : local_work(ghosts_->owned())) sum_after += w;
+  const LoadReport after = gather_load(comm_, sum_after);
   char moved[80];
   std::snprintf(moved, sizeof moved, " above DLB_IMBALANCE = %.3g: re-partitioned (METIS), now ", imbalance_threshold_);
-  return std::string(at) + format_load(before) + moved + format_load(after);
+  return std::string(at) + format_load(before, what) + moved + format_load(after, what);
 }
 
 std::string DemParallel::summary(const des::DemSolver& solver) const {
@@ -702,13 +724,16 @@ std::string DemParallel::summary(const des::DemSolver& solver) const {
   const std::int64_t migrated = sum_over_ranks(comm_, migrated_);
   const std::int64_t ghosts = sum_over_ranks(comm_, static_cast<std::int64_t>(ghosts_->ghosts()));
   const DemTotals t = totals(solver);
-  char contacts[160];
-  std::snprintf(contacts, sizeof contacts, "; last substep: %.0f contact evaluations on all ranks for %.0f contacts",
-                t.evaluated, t.contacts);
   // Wall time per rank, min and max over the ranks (a rank waiting for a slower one spends it in
-  // the messages).
-  double mine[4] = {rebuild_seconds_, message_seconds_, -rebuild_seconds_, -message_seconds_}, most[4] = {};
-  mpi_check(MPI_Allreduce(mine, most, 4, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  // the messages), and the contact evaluations per rank (what the pair sweep's balance is).
+  const double evaluated = static_cast<double>(solver.stats().contacts);
+  double mine[6] = {rebuild_seconds_, message_seconds_, -rebuild_seconds_, -message_seconds_, evaluated, -evaluated};
+  double most[6] = {};
+  mpi_check(MPI_Allreduce(mine, most, 6, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  char contacts[200];
+  std::snprintf(contacts, sizeof contacts,
+                "; last substep: %.0f contact evaluations on all ranks (per rank %.0f-%.0f) for %.0f contacts",
+                t.evaluated, -most[5], most[4], t.contacts);
   char seconds[160];
   std::snprintf(seconds, sizeof seconds, "; wall time per rank in global rebuilds %.3g-%.3g s, in messages %.3g-%.3g s",
                 -most[2], most[0], -most[3], most[1]);

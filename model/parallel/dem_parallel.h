@@ -224,6 +224,7 @@ class DemParallel {
   double rebuild_seconds_ = 0.0, message_seconds_ = 0.0;
   std::optional<double> rebalance_interval_;  // DLB_DT, s (METIS only)
   double imbalance_threshold_ = 1.2;          // DLB_IMBALANCE
+  double contact_weight_ = 0.0;               // PARTITION_CONTACT_WEIGHT (METIS only)
   std::optional<RebalancePolicy> policy_;     // started at the first call (the run's start time)
   bool collective_failure_ = false;
   std::string failure_;

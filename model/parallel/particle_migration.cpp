@@ -42,10 +42,15 @@ std::vector<int> particle_owners(const OwnershipMap& map, const grid::CartesianG
 }
 
 std::vector<std::int64_t> global_cell_counts(MPI_Comm comm, const grid::CartesianGrid& grid,
-                                             const des::ParticleStore& store, std::size_t count) {
+                                             const des::ParticleStore& store, std::size_t count,
+                                             std::span<const std::int64_t> weights) {
   if (count > store.size()) throw std::invalid_argument("cell counts: more rows than the store has");
+  if (!weights.empty() && weights.size() != count)
+    throw std::invalid_argument("cell counts: " + std::to_string(weights.size()) + " weights for " +
+                                std::to_string(count) + " rows");
   std::vector<std::int64_t> local(grid.cell_count(), 0), global(grid.cell_count(), 0);
-  for (std::size_t p = 0; p < count; ++p) ++local[grid.cell(grid.cell_of(position(store, p)))];
+  for (std::size_t p = 0; p < count; ++p)
+    local[grid.cell(grid.cell_of(position(store, p)))] += weights.empty() ? 1 : weights[p];
   // In pieces, so that a large grid never exceeds an int count.
   constexpr std::size_t kPiece = std::size_t{1} << 30;
   for (std::size_t at = 0; at < local.size(); at += kPiece) {

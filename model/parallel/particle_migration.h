@@ -23,10 +23,12 @@ std::vector<int> particle_owners(const OwnershipMap& map, const grid::CartesianG
                                  const des::ParticleStore& store, std::size_t count);
 
 // Collective: the number of particles in every cell of the grid, summed over the ranks (rows
-// [0, count) of each rank's store: pass the owned count so ghosts are not counted twice). The
-// particle weights of a METIS re-partition (metis_partition.h) and of load reports.
+// [0, count) of each rank's store: pass the owned count so ghosts are not counted twice); with
+// weights (one per row of [0, count)), the sum of the weights instead. The weights of a METIS
+// re-partition (metis_partition.h, partition_weights.h) and of load reports.
 std::vector<std::int64_t> global_cell_counts(MPI_Comm comm, const grid::CartesianGrid& grid,
-                                             const des::ParticleStore& store, std::size_t count);
+                                             const des::ParticleStore& store, std::size_t count,
+                                             std::span<const std::int64_t> weights = {});
 
 struct MigrationCounts {
   std::size_t sent = 0;      // particles that left this rank

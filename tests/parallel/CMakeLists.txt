@@ -28,6 +28,7 @@ tribofix_mpi_test(test_particle_io)
 tribofix_mpi_test(test_replicated_grid)
 tribofix_mpi_test(test_gas_slabs)
 tribofix_mpi_test(test_restart_io)
+tribofix_mpi_test(test_partition_weights)
 
 # N -> M restart: a file written by 2 ranks, read at 1 and at 4 ranks (separate mpirun runs; the
 # fixture orders them and ctest -R of a reader pulls the writer in).

@@ -38,8 +38,14 @@ const tfx_keyword_spec kTable[] = {
      .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "DLB_IMBALANCE", .type = TFX_KW_REAL, .shape = "", .unit = "1",
      .default_value = "1.2", .range = "[1,)", .allowed = "", .category = kPar,
-     .doc = "Re-partition (METIS) at a DLB_DT check when max/mean particles per rank exceeds this "
-            "(TriboFIX)",
+     .doc = "Re-partition (METIS) at a DLB_DT check when max/mean work per rank (particles, and "
+            "contacts weighed by PARTITION_CONTACT_WEIGHT) exceeds this (TriboFIX)",
+     .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
+    {.name = "PARTITION_CONTACT_WEIGHT", .type = TFX_KW_REAL, .shape = "", .unit = "1",
+     .default_value = "1.0", .range = "[0,1000]", .allowed = "", .category = kPar,
+     .doc = "METIS partition and DLB re-partitions: the DEM cost of a contact (touching pair or "
+            "wall contact) as a multiple of a particle's; 0 = balance particle counts only "
+            "(TriboFIX; LAMMPS fix balance weight neigh)",
      .status = TFX_KW_IMPLEMENTED, .note = "", .flags = 0, .accepted = nullptr},
     {.name = "GAS_DECOMPOSITION", .type = TFX_KW_STRING, .shape = "", .unit = "",
      .default_value = "'SLABS'", .range = "", .allowed = "SLABS|REPLICATED", .category = kPar,
