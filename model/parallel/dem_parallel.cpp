@@ -260,12 +260,13 @@ void DemParallel::build_ghosts_and_list(des::DemSolver& solver) {
     return;
   }
   // Every cross-rank pair is computed once (on the rank tfx_computes_cross_pair gives it to),
-  // and the reaction goes back to the other owner (the reverse message). Only the owned particles that are ghosts
-  // elsewhere can touch a ghost here or receive a reaction (a ghost's partner here is within
-  // 2 r_max + skin of the ghost, which sits in one of its owner's cells: it was sent there). They
-  // go first among the owned rows (still in cell order): once the sweep has done their pairs, the
-  // ghosts' accumulators are complete and the message starts, while the sweep goes on with the
-  // other rows, integrating them block by block; the first rows are integrated after it.
+  // and the reaction goes back to the other owner (the reverse message). Only the owned
+  // particles that are ghosts elsewhere can touch a ghost here or receive a reaction (a ghost's
+  // partner here is within 2 r_max + skin of the ghost, which sits in one of its owner's cells:
+  // it was sent there). They go first among the owned rows (still in cell order): once the sweep
+  // has done their pairs, the ghosts' accumulators are complete and the message starts, while
+  // the sweep goes on with the other rows, integrating them block by block; the first rows are
+  // integrated after it.
   std::vector<std::uint8_t> exported(owned, 0);
   for (const std::vector<std::size_t>& rows : ghosts_->sent_rows())
     for (std::size_t row : rows) exported[row] = 1;
