@@ -246,7 +246,8 @@ int tfx_particle_refresh_column(tfx_context* ctx, const char* name);
  * lower id alone gives most of them to one rank wherever ids grow across the boundary: the
  * seeded lattice numbers its particles layer by layer, and on the settled 10^5-particle bed of
  * bench/dem_mpi_scaling at 2 ranks (METIS) the rank below listed 7556 cross-rank pairs and the
- * one above 2125; with the hash, 4843 and 4838.) */
+ * one above 2125; with the hash, 4843 and 4838: counted once with a temporary counter at the
+ * list build, not in the code.) */
 static inline int tfx_computes_cross_pair(int64_t own, int64_t ghost) {
   const uint64_t lo = (uint64_t)(own < ghost ? own : ghost), hi = (uint64_t)(own < ghost ? ghost : own);
   uint64_t h = lo * UINT64_C(0x9E3779B97F4A7C15) + hi; /* splitmix64's finaliser of the two ids */

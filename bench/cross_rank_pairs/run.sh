@@ -18,7 +18,6 @@ deck="$root/bench/dem_mpi_scaling/mfix.dat"
 source "$root/bench/timed_run.sh"
 source "$root/bench/dem_mpi_scaling/settled_bed.sh"
 settled_bed "$work/settled"
-export START_FROM="$work/settled"
 
 rounds="${PAIRS:-4}"
 for ((round = 1; round <= rounds; ++round)); do

@@ -21,7 +21,6 @@ deck="$here/mfix.dat"
 source "$root/bench/timed_run.sh"
 source "$here/settled_bed.sh"
 settled_bed "$work/settled"
-export START_FROM="$work/settled"
 short=$(after_settling 2.0E-3) long=$(after_settling 1.0E-2)
 
 # Per layout, each continuing from the settled bed (RUN_TYPE = 'RESTART_1'; each rank count

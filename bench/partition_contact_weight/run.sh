@@ -21,7 +21,6 @@ deck="$root/bench/dem_mpi_scaling/mfix.dat"
 source "$root/bench/timed_run.sh"
 source "$root/bench/dem_mpi_scaling/settled_bed.sh"
 settled_bed "$work/settled"
-export START_FROM="$work/settled"
 
 IFS=, read -r -a weight_list <<< "$weights"
 for ((round = 1; round <= ${ROUNDS:-3}; ++round)); do

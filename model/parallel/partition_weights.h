@@ -3,12 +3,12 @@
 //
 // A substep's cost is the neighbour sweep and the integration of every particle plus the force
 // model of every contact. Balancing particles alone left the bottom rank of the settled
-// 10^5-particle bed of bench/dem_mpi_scaling (2 ranks, METIS) 17 % more contacts (122,846
-// against 104,871, and 3988 against 2432 wall contacts) and 6-9 % more pair-sweep time (perf):
-// the rank above waited for it every substep. Fitting those two ranks' sweep samples to
-// a N + b C gives b/a = 0.7; bench/partition_contact_weight/run.sh has K = 1 balance the contact
-// evaluations to 1.013 (1.136 with K = 0) and K = 3 or 6 overshoot (1.06, particles 1.10). So a
-// particle weighs
+// 10^5-particle bed of bench/dem_mpi_scaling (2 ranks, METIS) 14 % more contact evaluations
+// (bench/partition_contact_weight/run.sh, K = 0: 114,191 against 129,759) and 6-9 % more
+// pair-sweep time (perf record -F 1000 on each rank): the rank above waited for it every
+// substep. Fitting the two ranks' sweep samples to a N + b C gives b/a = 0.7; the bench has
+// K = 1 balance the contact evaluations to 1.013, and K = 3 or 6 overshoot (1.06, particles
+// 1.10). So a particle weighs
 //   100 + round(50 K) h,   K = PARTITION_CONTACT_WEIGHT (default 1),
 // h its contacts counted in halves: a touching pair gives each of its particles 1 (2 to this
 // rank's particle when the partner is a ghost whose pair this rank computes: the rank pays the
